@@ -1,19 +1,14 @@
-"""Build twin's compiled solver core, the extension twin._core, from twin/native (C99, libm).
+"""Build twin's compiled core, the extension twin._core, from twin/native (C99, libm) with cffi.
 
-Every twin/native/*.c goes in except the FMU's own files (fmi*.c, fmu_*.c), which the FMU
-builder compiles into the FMU. The extension uses the buffer protocol only, so the build needs
-a C compiler and Python's headers, no numpy headers. Project metadata lives in pyproject.toml.
+twin/native/build_core.py declares the extension (cffi in API mode, out of line): the core's
+public headers are its cdef, every twin/native/*.c except the FMU's own glue (fmi*.c, fmu_*.c)
+its sources. It is compiled here, at install time, never at run time. The build needs a C
+compiler, Python's headers and cffi (pyproject.toml's build requirements), no numpy headers.
+Project metadata lives in pyproject.toml.
 """
 
-from pathlib import Path
-
-from setuptools import Extension, setup
+from setuptools import setup
 from setuptools.command.build_ext import build_ext
-
-NATIVE = Path("twin") / "native"
-SOURCES = sorted(
-    path.as_posix() for path in NATIVE.glob("*.c") if not path.name.startswith(("fmi", "fmu_"))
-)
 
 
 class BuildCore(build_ext):
@@ -28,13 +23,6 @@ class BuildCore(build_ext):
 
 
 setup(
-    ext_modules=[
-        Extension(
-            "twin._core",
-            sources=SOURCES,
-            include_dirs=[NATIVE.as_posix()],
-            define_macros=[("_POSIX_C_SOURCE", "200809L")],  # Python's headers under -std=c99
-        )
-    ],
+    cffi_modules=["twin/native/build_core.py:ffibuilder"],
     cmdclass={"build_ext": BuildCore},
 )

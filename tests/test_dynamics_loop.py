@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import twin
-from twin import _core
+from twin import core as _core
 from twin.dynamics.plant import ClosedLoop, grouped_jacobian
 from twin.dynamics.roll import prepare_roll
 

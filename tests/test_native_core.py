@@ -1,15 +1,17 @@
-"""The compiled core (twin/native, twin._core): portable C, no Python needed, same answers."""
+"""The compiled core (twin/native, twin._core through twin.core): portable C, no Python
+needed, same answers; its one declaration is the public headers, read by cffi."""
 
+import re
 import shutil
 import subprocess
-import sysconfig
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import twin
-from twin import _core
+from twin import core
+from twin.core import lib
 from twin.feasibility import internal_force
 from twin.initial import cone_start
 from twin.solvers import native
@@ -20,8 +22,8 @@ needs_compiler = pytest.mark.skipif(COMPILER is None, reason="no C compiler on t
 
 
 def core_sources() -> list[Path]:
-    """The C sources the FMU compiles too: everything but the Python binding and FMI glue."""
-    return sorted(p for p in NATIVE.glob("*.c") if not p.name.startswith(("py_", "fmi", "fmu_")))
+    """The C sources the FMU compiles too: everything but the FMI glue (no Python binding in C)."""
+    return sorted(p for p in NATIVE.glob("*.c") if not p.name.startswith(("fmi", "fmu_")))
 
 
 STRICT = ["-std=c99", "-O2", "-Wall", "-Wextra", "-pedantic", "-Werror"]
@@ -29,16 +31,30 @@ STRICT = ["-std=c99", "-O2", "-Wall", "-Wextra", "-pedantic", "-Werror"]
 
 @needs_compiler
 def test_core_compiles_warning_free_as_strict_c99(tmp_path):
-    """-std=c99 -Wall -Wextra -pedantic -Werror accepts every core source (without Python's
-    headers) and every binding file (with them)."""
+    """-std=c99 -Wall -Wextra -pedantic -Werror accepts every core source without Python's
+    headers: no C file of the core knows Python (cffi writes the binding at install)."""
     for source in core_sources():
         subprocess.run([COMPILER, *STRICT, "-c", str(source), "-o", str(tmp_path / "core.o")],
                        check=True, capture_output=True, text=True)
-    python = sysconfig.get_paths()["include"]
-    for source in sorted(NATIVE.glob("py_*.c")):
-        subprocess.run([COMPILER, *STRICT, "-D_POSIX_C_SOURCE=200809L", f"-I{python}", "-fPIC",
-                        "-c", str(source), "-o", str(tmp_path / "binding.o")],
-                       check=True, capture_output=True, text=True)
+
+
+def test_no_hand_written_cpython_binding_is_left():
+    """No C file parses Python arguments or holds Python buffers (the issue's grep)."""
+    assert not [p.name for p in NATIVE.glob("*.c")
+                if re.search(r"PyArg_|Py_buffer|Python\.h", p.read_text())]
+
+
+def test_every_public_function_is_reachable_by_its_c_name():
+    """The public headers are the whole interface: each function they declare is a function of
+    twin.core.lib, under its own name (nothing renamed, nothing left out)."""
+    build = NATIVE / "build_core.py"
+    declared = set()
+    for name in re.findall(r'"(\w+\.h)"', build.read_text().split("PUBLIC_HEADERS =")[1]
+                           .split(")")[0]):
+        text = re.sub(r"/\*.*?\*/", " ", (NATIVE / name).read_text(), flags=re.DOTALL)
+        declared |= set(re.findall(r"\b(twin_\w+)\s*\(", text))
+    assert len(declared) >= 35
+    assert declared <= set(dir(lib)), sorted(declared - set(dir(lib)))
 
 
 MAIN = r"""
@@ -113,7 +129,7 @@ def test_a_plain_c_program_solves_the_paper_example_like_the_python_api(paper, t
     values = np.frombuffer(raw[8:])
     phi, kkt, nu, x = values[0], values[1], values[2:8], values[8:].reshape(x0.shape)
     run = native.newton(problem, problem.wrench[None], x0[None])
-    assert status == _core.CONVERGED and iterations == run.iterations[0]
+    assert status == lib.TWIN_CONVERGED and iterations == run.iterations[0]
     assert phi == pytest.approx(run.phi[0], rel=1e-14)
     np.testing.assert_allclose(x, run.x[0], rtol=0, atol=1e-12 * np.abs(x).max())
     np.testing.assert_allclose(nu, run.nu[0], rtol=1e-10)
@@ -186,16 +202,21 @@ def test_closure_start_refuses_a_squeeze_outside_the_cones(paper):
 
 
 def test_wrong_buffers_are_errors_naming_the_argument(paper):
-    """Shapes and dtypes are checked in C: a short or integer buffer names the argument."""
+    """Arrays handed to the core are checked before the call: a short, integer, strided or
+    read-only array is a ValueError naming the argument, never a bad pointer."""
     problem = paper.problem()
-    fixture = native.fixture(problem)
-    x = np.ones((1, problem.count * problem.size))
-    info = np.empty((1, _core.INFO_SIZE))
-    with pytest.raises(ValueError, match="X"):
-        _core.newton(fixture, problem.wrench[None], x[:, :-1].copy(), info)
-    with pytest.raises(ValueError, match="info"):
-        _core.newton(fixture, problem.wrench[None], x, info[:, :-1].copy())
-    with pytest.raises(ValueError, match="blocks"):
-        _core.newton((fixture[0].astype(np.float32),) + fixture[1:], problem.wrench[None], x, info)
+    x = np.ones(problem.count * problem.size)
+    with pytest.raises(ValueError, match="squeeze: expected 24 values"):
+        native.closure_start(problem, problem.wrench[None], x[:-1])
+    with pytest.raises(ValueError, match="blocks: expected a C-contiguous float64"):
+        core.doubles(problem.blocks.astype(np.float32), None, "blocks")
+    with pytest.raises(ValueError, match="x: expected a C-contiguous"):
+        core.doubles(np.ones((4, 6))[:, ::2], 12, "x")
+    frozen = np.ones(6)
+    frozen.flags.writeable = False
+    with pytest.raises(ValueError, match="f: the core writes this array"):
+        core.writable(frozen, 6, "f")
+    with pytest.raises(ValueError, match="contact: expected a C-contiguous int32"):
+        core.ints(np.zeros(3, dtype=np.int64), 3, "contact")
     with pytest.raises(ValueError, match="size"):
         native.phi_case(np.ones((4, 2)), 0.4, 1.0, 1.0)

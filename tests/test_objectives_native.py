@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import twin
-from twin import _core
+from twin import core
 from twin.arm import FixtureArms
 from twin.arm.capacity import (
     capacity_rows,
@@ -16,6 +16,7 @@ from twin.arm.capacity import (
     cylinder_map,
     pressure_rows,
 )
+from twin.core import lib
 from twin.objectives import pose, solve
 
 HEADER = Path(twin.__file__).parent / "native" / "margin.h"
@@ -29,6 +30,8 @@ def test_tolerances_in_margin_h_equal_the_python_ones():
     assert value["TWIN_T_STAR_RTOL"] == solve.T_STAR_RTOL
     assert value["TWIN_PEAK_RTOL"] == solve.PEAK_RTOL
     assert value["TWIN_CAPACITY_RESERVE"] == solve.CAPACITY_RESERVE
+    assert lib.TWIN_PRESSURE_RTOL == pose.PRESSURE_RTOL  # the header's values, through cffi
+    assert lib.TWIN_CAPACITY_RESERVE == solve.CAPACITY_RESERVE
 
 
 @pytest.mark.parametrize("model", ["point", "soft"])
@@ -57,15 +60,20 @@ def test_rows_and_slabs_from_c_equal_numpy(paper, model):
     for rows, upper, lower, level, e in cases:
         contact = np.empty(2 * n, dtype=np.intc)
         c, d, e_out = np.empty((2 * n, s)), np.empty(2 * n), np.empty(2 * n)
-        _core.capacity_rows(k, gamma, np.ascontiguousarray(upper), np.ascontiguousarray(lower),
-                            level, e, contact, c, d, e_out)
+        lib.twin_capacity_rows(n, s, core.doubles(k), core.doubles(gamma),
+                               core.doubles(np.ascontiguousarray(upper)),
+                               core.doubles(np.ascontiguousarray(lower)), level, e,
+                               core.ints(contact, out=True), core.writable(c),
+                               core.writable(d), core.writable(e_out))
         np.testing.assert_array_equal(contact, rows.contact)
         np.testing.assert_allclose(c, rows.c, rtol=1e-14)
         np.testing.assert_allclose(d, rows.d, rtol=1e-14, atol=1e-15)
         np.testing.assert_array_equal(e_out, rows.e)
     a, lo, hi = np.empty((n, s)), np.empty(n), np.empty(n)
-    _core.capacity_slabs(k, gamma, cmap.clamp_capacity_N.copy(), cmap.return_capacity_N.copy(),
-                         a, lo, hi)
+    lib.twin_capacity_slabs(n, s, core.doubles(k), core.doubles(gamma),
+                            core.doubles(cmap.clamp_capacity_N.copy()),
+                            core.doubles(cmap.return_capacity_N.copy()), core.writable(a),
+                            core.writable(lo), core.writable(hi))
     ra, rlo, rhi = capacity_slabs(problem, cmap)
     np.testing.assert_allclose(a, ra, rtol=1e-14)
     np.testing.assert_allclose(lo, rlo, rtol=1e-14)

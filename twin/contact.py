@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ScenarioError
+from .frames import cross
 
 
 @dataclass(frozen=True)
@@ -97,7 +98,7 @@ def wrench_basis(
     blocks = np.empty((len(positions), 6, model.size))
     for j, direction in enumerate(columns):
         blocks[:, :3, j] = direction
-        blocks[:, 3:, j] = np.cross(positions, direction)
+        blocks[:, 3:, j] = cross(positions, direction)
     if model.k == 3:
         blocks[:, :3, 3] = 0.0
         blocks[:, 3:, 3] = torsion_length_m * normals

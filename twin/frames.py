@@ -28,6 +28,15 @@ from .errors import ScenarioError
 TANGENT_CONVENTIONS = ("right-handed", "paper")
 
 
+_NEXT, _LAST = np.array([1, 2, 0]), np.array([2, 0, 1])
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b over the last axis (3), written out: np.cross's axis handling costs more than the
+    products for the few clamps of a fixture."""
+    return a[..., _NEXT] * b[..., _LAST] - a[..., _LAST] * b[..., _NEXT]
+
+
 def roll_gravity(g0_mps2, theta_deg) -> np.ndarray:
     r"""Gravity in the object frame after the ring rolls the part by theta about X0.
 
@@ -104,7 +113,7 @@ def ring_frames(
     positions[:, 0] = axial_m
     normals = -radial
     tangents_1 = np.tile([-1.0, 0.0, 0.0], (count, 1))
-    tangents_2 = np.cross(normals, tangents_1)
+    tangents_2 = cross(normals, tangents_1)
     if tangent_convention == "paper":
         # The paper's y_i: + for odd clamp numbers (left-handed frames), - for even.
         odd = (np.arange(count) % 2) == 0

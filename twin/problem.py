@@ -17,10 +17,11 @@ from functools import cached_property
 
 import numpy as np
 
+from .closure import squeeze_force
 from .contact import ContactModel, wrench_basis
 from .errors import ScenarioError
 from .frames import ContactFrames
-from .grasp import clamping_matrix, grasp_rank
+from .grasp import GraspRank, clamping_matrix, grasp_rank, has_full_rank
 from .units import force_scale
 
 
@@ -56,8 +57,8 @@ class ForceProblem:
                 self, "names", tuple(f"clamp_{i + 1}" for i in range(self.frames.count))
             )
         object.__setattr__(self, "wrench_N", np.asarray(self.wrench_N, dtype=float).reshape(6))
-        rank = self.rank
-        if rank.rank < 6:
+        if not has_full_rank(self.G, self.reference_length_m) and self.rank.rank < 6:
+            rank = self.rank
             missing = "; ".join(rank.describe())
             raise ScenarioError(
                 "fixture.clamps",
@@ -83,10 +84,11 @@ class ForceProblem:
         """Newtons per objective force unit."""
         return force_scale(self.force_unit)
 
-    @property
+    @cached_property
     def reference_length_m(self) -> float:
         """Typical lever arm, the mean contact distance from the centre [m]."""
-        return float(np.mean(np.linalg.norm(self.frames.positions, axis=1))) or 1.0
+        p = self.frames.positions
+        return float(np.sqrt(np.einsum("ij,ij->i", p, p)).mean()) or 1.0
 
     # --- matrices ----------------------------------------------------------
     @cached_property
@@ -103,18 +105,18 @@ class ForceProblem:
         return clamping_matrix(self.blocks)
 
     @cached_property
-    def rank(self):
+    def rank(self) -> GraspRank:
+        """Rank of G and the wrench directions it cannot produce (:func:`twin.grasp.grasp_rank`)."""
         return grasp_rank(self.G, self.reference_length_m)
 
     @cached_property
     def squeeze(self) -> np.ndarray | None:
         """An internal force x_c (G x_c = 0) strictly inside every cone, (N, k + 1), or None.
 
-        None means no force closure (:func:`twin.feasibility.squeeze_force`). Shared by
-        every load on this fixture (:meth:`with_load`).
+        None means no force closure (:func:`twin.closure.squeeze_force`: the closed form of
+        the compiled core, else the max-margin cone program). Shared by every load on this
+        fixture (:meth:`with_load`); :func:`twin.solve`'s cold path fills it in passing.
         """
-        from .feasibility import squeeze_force
-
         return squeeze_force(self)
 
     @cached_property

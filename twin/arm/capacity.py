@@ -44,7 +44,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _core
+from .. import core
+from ..core import ffi, lib
 from .geometry import ArmArrays
 
 ARM_FIELDS = (
@@ -68,6 +69,16 @@ def arm_buffer(arrays: ArmArrays) -> np.ndarray:
     return np.ascontiguousarray(np.concatenate(
         [np.asarray(getattr(arrays, field), dtype=float).reshape(n, size)
          for _, field, size in ARM_FIELDS], axis=1))
+
+
+def arm_structs(arrays: ArmArrays):
+    """The arms as the core's ``twin_arm[N]`` (a view of :func:`arm_buffer`'s rows, no copy:
+    a row of 41 doubles is the struct), and the buffer it points into (keep it alive)."""
+    buffer = arm_buffer(arrays)
+    if ffi.sizeof("twin_arm") != buffer.shape[1] * buffer.itemsize:
+        raise RuntimeError(f"twin_arm is {ffi.sizeof('twin_arm')} bytes on this build, not "
+                           f"{buffer.shape[1]} doubles (ARM_FIELDS and arm.h disagree)")
+    return ffi.from_buffer("twin_arm[]", buffer), buffer
 
 
 @dataclass(frozen=True)
@@ -118,9 +129,17 @@ def _maps(arrays: ArmArrays, q: np.ndarray, gravity_mps2) -> tuple[np.ndarray, n
     q = np.ascontiguousarray(q, dtype=float)
     alpha = np.empty(q.shape[:-1] + (3,))
     gamma = np.empty(q.shape[:-1])
-    _core.arm_maps(arm_buffer(arrays), q, np.ascontiguousarray(gravity_mps2, dtype=float),
-                   alpha, gamma)
+    arms, _buffer = arm_structs(arrays)
+    n, cases = arrays.count, q.size // (4 * arrays.count)
+    pq, g = core.doubles(q, cases * n * 4, "q"), core.doubles(_gravity(gravity_mps2), 3, "gravity")
+    pa, pg = core.writable(alpha), core.writable(gamma)
+    for k in range(cases * n):
+        lib.twin_arm_pressure_map(arms + k % n, pq + 4 * k, g, pa + 3 * k, pg + k)
     return alpha, gamma
+
+
+def _gravity(gravity_mps2) -> np.ndarray:
+    return np.ascontiguousarray(gravity_mps2, dtype=float).reshape(3)
 
 
 def _cylinder_map(arrays: ArmArrays, q: np.ndarray, alpha, gamma) -> CylinderMap:
@@ -274,10 +293,22 @@ def equilibrium_pose(arrays: ArmArrays, forces_N, gravity_mps2, q0=None):
     shape = forces.shape[:-1]
     q = (np.zeros(shape + (4,)) if q0 is None
          else np.array(np.broadcast_to(q0, shape + (4,)), dtype=float, order="C"))
-    found = np.empty(shape, dtype=np.intc)
-    _core.arm_poses(arm_buffer(arrays), forces, np.ascontiguousarray(gravity_mps2, dtype=float),
-                    q, found, q0 is not None)
-    return q, found.astype(bool)
+    found = np.empty(shape, dtype=bool)
+    arms, _buffer = arm_structs(arrays)
+    n, warm = arrays.count, q0 is not None
+    cases = forces.size // (3 * n)
+    pf, g = core.doubles(forces, cases * n * 3, "forces"), core.doubles(_gravity(gravity_mps2), 3,
+                                                                         "gravity")
+    pq, flat = core.writable(q, cases * n * 4, "q"), found.reshape(-1)
+    statics = ffi.new("twin_arm_statics *")
+    for k in range(cases * n):
+        arm, qk = arms + k % n, pq + 4 * k
+        lib.twin_arm_solve(arm, pf + 3 * k, g, qk if warm else ffi.NULL, statics)
+        if warm and not statics.converged:  # a warm start that fails: from the nominal pose
+            lib.twin_arm_solve(arm, pf + 3 * k, g, ffi.NULL, statics)
+        ffi.memmove(qk, statics.q, ffi.sizeof(statics.q))
+        flat[k] = statics.converged
+    return q, found
 
 
 def cylinder_maps(arrays: ArmArrays, q: np.ndarray, gravity_mps2) -> list[CylinderMap]:

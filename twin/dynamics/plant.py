@@ -40,7 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _core
+from .. import core
 from . import pneumatics as pn
 
 TRACKING_S = 0.02
@@ -155,7 +155,7 @@ class ClosedLoop:
                   stick.tau0 / hw.moment_arm_m, self._Gn]
         params = np.concatenate([np.asarray(a, dtype=float).ravel() for a in (
             header, *clamps, prof.starts_s, prof.states, prof.jerk, spline.x, spline.c)])
-        assert len(params) == _core.loop_size(self.n, knots, segments)
+        assert len(params) == core.loop_size(self.n, knots, segments)
         return params
 
     def unpack(self, y):
@@ -230,7 +230,7 @@ class ClosedLoop:
         if params is None:
             return self.rhs_python(t, y)
         f = np.empty(4 * self.n)
-        _core.loop_rhs(params, t, np.ascontiguousarray(y, dtype=float), self._coupling, f)
+        core.loop_rhs(params, t, np.ascontiguousarray(y, dtype=float), self._coupling, f)
         return f
 
     def jacobian(self, t, y):
@@ -239,7 +239,7 @@ class ClosedLoop:
         if params is None:
             return self.jacobian_python(t, y)
         J = np.empty((4 * self.n, 4 * self.n))
-        _core.loop_jacobian(params, t, np.ascontiguousarray(y, dtype=float), self._coupling, J)
+        core.loop_jacobian(params, t, np.ascontiguousarray(y, dtype=float), self._coupling, J)
         return J
 
     def jacobian_python(self, t, y):

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _core
+from .. import core
 
 MAX_ITER = 30
 
@@ -77,9 +77,9 @@ def return_map(f_b, law: PadLaw, mu: float, sigma_c, sigma_r=None, tol_m: float 
     sigma, force, d_sigma = np.empty((count, 2)), np.empty((count, 3)), np.empty((count, 2, 3))
     slip, ok = np.empty(count, np.int32), np.empty(count, np.int32)
     dense = lambda a: np.ascontiguousarray(a, dtype=float)
-    _core.return_map(dense(law.gain), dense(law.tangents), dense(law.normals), dense(law.A),
-                     dense(law.c), dense(f_b), float(mu), dense(sigma_c), dense(sigma_r),
-                     float(tol_m), MAX_ITER, sigma, force, slip, d_sigma, ok)
+    core.return_map(dense(law.gain), dense(law.tangents), dense(law.normals), dense(law.A),
+                    dense(law.c), dense(f_b), float(mu), dense(sigma_c), dense(sigma_r),
+                    float(tol_m), MAX_ITER, sigma, force, slip, d_sigma, ok)
     return sigma, force, slip.astype(bool), d_sigma, ok.astype(bool)
 
 

@@ -74,6 +74,6 @@ def closure_start(problem: ForceProblem, wrenches: np.ndarray, squeeze: np.ndarr
     Returns:
         Starts, (B, N, k + 1) [objective unit]; beta also adds 1e-6 max |x_p| of each load.
     """
-    from ..solvers.native import closure_start as compiled  # the C core (twin_closure_start)
+    from ..closure import closure_start as compiled  # the C core (twin_closure_start)
 
     return compiled(problem, wrenches, squeeze)

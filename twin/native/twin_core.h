@@ -202,6 +202,41 @@ int twin_newton(const twin_fixture *fixture, const double w[6], double *x,
 int twin_closure_start(const twin_fixture *fixture, const double *squeeze, const double w[6],
                        double *x, twin_workspace *workspace);
 
+/* The fixture's squeeze x_c (G x_c = 0, strictly inside every cone) in closed form: the unit
+ * normal squeeze e (every f_z = 1, no tangential force) less its least-norm correction onto
+ * G x = 0 (moments weighted by 1 / R, R the contacts' mean lever arm |r_i x z_i|; the
+ * pseudo-inverse of the 6 x 6 Gram matrix, eigenvalues below 1e-12 of the largest dropped;
+ * two rounds of refinement), first within the normal columns alone (a pure normal squeeze),
+ * then with the tangential columns too. The first candidate with |G x_c| <=
+ * TWIN_SQUEEZE_NULL_RTOL max |G| |x_c| sqrt(N) and every cone margin mu f_z - |t| above
+ * TWIN_SQUEEZE_INSIDE_RTOL max |x_c| is written to squeeze (count * size), scaled to
+ * max |x_c| = 1 (twin.closure.squeeze_force). TWIN_NOT_INTERIOR if neither is (the fixture
+ * may still close: a cone program decides), TWIN_INVALID for a bad fixture or workspace. */
+#define TWIN_SQUEEZE_NULL_RTOL 1e-12
+#define TWIN_SQUEEZE_INSIDE_RTOL 1e-6
+int twin_squeeze(const twin_fixture *fixture, double *squeeze, twin_workspace *workspace);
+
+/* ---- the cold solve ---------------------------------------------------------------------- */
+
+enum twin_cold_status {
+    TWIN_COLD_SOLVED = 0,        /* Newton ran: info holds its outcome, x its last iterate */
+    TWIN_COLD_NO_SQUEEZE = 1,    /* no closed-form squeeze (twin_squeeze): a cone program must
+                                    decide whether the fixture closes and where to start */
+    TWIN_COLD_WEAK_SQUEEZE = 2,  /* a squeeze (written) whose smallest cone margin is below
+                                    weak times its largest force: the start would be huge, the
+                                    caller starts from the load's own cone program */
+    TWIN_COLD_INVALID = 3        /* bad fixture or workspace */
+};
+
+/* twin.solve(problem)'s default path in one call: the squeeze (twin_squeeze into squeeze,
+ * count * size; known != 0: squeeze holds it already), the closure start x0 from it
+ * (twin_closure_start, count * size) and Newton's method from there (twin_newton, options,
+ * info and trace as there) into x (count * size). Returns an enum twin_cold_status; x and info
+ * are written only for TWIN_COLD_SOLVED. */
+int twin_solve_cold(const twin_fixture *fixture, const double w[6], double *squeeze, int known,
+                    double weak, double *x0, double *x, const twin_options *options,
+                    twin_info *info, twin_workspace *workspace, twin_trace *trace);
+
 /* ---- barrier drivers (rows) -------------------------------------------------------------- */
 
 /* Both drivers follow a barrier path on the Newton machinery above, from x strictly inside

@@ -22,12 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _core
+from .. import core
+from ..core import ffi, lib
 from ..problem import ForceProblem
-from ..solvers.native import fixture
-
-INFO_SIZE = 18
-"""Doubles per case in the core's margin info (twin/native/py_margin.c)."""
 
 STATUS = {0: "ok", 1: "max-iterations", 2: "infeasible", 3: "unbounded", 4: "invalid"}
 """Names of ``twin_margin_status`` (twin/native/margin.h)."""
@@ -65,13 +62,28 @@ class Ray:
         return self.status == 0
 
     @classmethod
-    def from_info(cls, info: np.ndarray, x: np.ndarray) -> Ray:
+    def from_infos(cls, infos, x: np.ndarray) -> Ray:
+        """The rays of B ``twin_margin_info`` structs (fields read by name) and their x."""
+        cases = [infos[b] for b in range(len(x))]
+
+        def field(name, dtype=float):
+            return np.array([getattr(c, name) for c in cases], dtype=dtype)
+
         return cls(
-            value=info[:, 4].copy(), x=x, status=info[:, 0].astype(int),
-            limiting=info[:, 3].astype(int), direction=info[:, 6:12].copy(),
-            normal=info[:, 12:18].copy(), gap=info[:, 5].copy(),
-            iterations=info[:, 1].astype(int), rounds=info[:, 2].astype(int),
+            value=field("value"), x=x, status=field("status", int),
+            limiting=field("limiting", int),
+            direction=np.array([core.array(c.direction) for c in cases]).reshape(-1, 6),
+            normal=np.array([core.array(c.normal) for c in cases]).reshape(-1, 6),
+            gap=field("gap"), iterations=field("iterations", int), rounds=field("rounds", int),
         )
+
+
+def margin_options(tol: float = 1e-10) -> object:
+    """``twin_margin_options`` with the core's defaults and ``tol``."""
+    options = ffi.new("twin_margin_options *")
+    lib.twin_margin_default_options(options)
+    options.tol = float(tol)
+    return options
 
 
 def _doubles(a) -> np.ndarray:
@@ -93,24 +105,39 @@ class HoldableSet:
     lo: np.ndarray
     hi: np.ndarray
 
-    def _args(self) -> tuple:
-        return fixture(self.problem), _doubles(self.a), _doubles(self.lo), _doubles(self.hi)
+    def _capacity(self) -> tuple:
+        """The core's ``twin_capacity`` and the views it points into (keep them alive)."""
+        count, size = self.problem.count, self.problem.size
+        views = [core.doubles(_doubles(self.a), count * size, "a"),
+                 core.doubles(_doubles(self.lo), count, "lo"),
+                 core.doubles(_doubles(self.hi), count, "hi")]
+        return ffi.new("twin_capacity *", dict(zip(("a", "lo", "hi"), views))), views
 
     def support(self, U) -> tuple[np.ndarray, np.ndarray]:
         """sigma_H of each row of U (B, 6) and a maximiser, ((B,), (B, N, k + 1))."""
         U = _doubles(U).reshape(-1, 6)
+        count, size = self.problem.count, self.problem.size
         sigma = np.empty(len(U))
-        X = np.empty((len(U), self.problem.count, self.problem.size))
-        _core.capacity_support(*self._args(), U, sigma, X)
+        X = np.empty((len(U), count, size))
+        fx, (capacity, _views) = core.fixture(self.problem), self._capacity()
+        pu, px = core.doubles(U), core.writable(X)
+        for b in range(len(U)):
+            sigma[b] = lib.twin_capacity_support(fx, capacity, pu + 6 * b, px + count * size * b)
         return sigma, X
 
     def ray(self, w, D, tol: float = 1e-10) -> Ray:
         """s*(d) at the load w (6,) for each row d of D (B, 6)."""
         D = _doubles(D).reshape(-1, 6)
-        X = np.empty((len(D), self.problem.count, self.problem.size))
-        info = np.empty((len(D), INFO_SIZE))
-        _core.margin_ray(*self._args(), _doubles(w), D, X, info, tol=float(tol))
-        return Ray.from_info(info, X)
+        count, size = self.problem.count, self.problem.size
+        X = np.empty((len(D), count, size))
+        infos = ffi.new("twin_margin_info[]", max(len(D), 1))
+        fx, (capacity, _views) = core.fixture(self.problem), self._capacity()
+        pw, pd, px = core.doubles(_doubles(w), 6, "w"), core.doubles(D), core.writable(X)
+        options, work = margin_options(tol), core.margin_work(count, size)
+        for b in range(len(D)):
+            lib.twin_margin_ray(fx, capacity, pw, pd + 6 * b, options, px + count * size * b,
+                                infos + b, work)
+        return Ray.from_infos(infos, X)
 
     def worst(self, w, weight, tol: float = 1e-10, start=None) -> Ray:
         """The distance from w (6,) to the boundary of H, |W d| = 1 with W = diag(weight).
@@ -118,8 +145,13 @@ class HoldableSet:
         ``start``: a direction d (6,) to run the ray-normal iteration from alone (e.g. the
         answer for a nearby capacity); default: the best of the core's candidates.
         """
-        x = np.empty((self.problem.count, self.problem.size))
-        info = np.empty((1, INFO_SIZE))
-        _core.margin_worst(*self._args(), _doubles(w), _doubles(weight), x, info,
-                           tol=float(tol), start=None if start is None else _doubles(start))
-        return Ray.from_info(info, x[None])
+        count, size = self.problem.count, self.problem.size
+        x = np.empty((1, count, size))
+        infos = ffi.new("twin_margin_info[]", 1)
+        fx, (capacity, _views) = core.fixture(self.problem), self._capacity()
+        first = ffi.NULL if start is None else core.doubles(_doubles(start), 6, "start")
+        lib.twin_margin_worst(fx, capacity, core.doubles(_doubles(w), 6, "w"),
+                              core.doubles(_doubles(weight), 6, "weight"), first,
+                              margin_options(tol), core.writable(x), infos,
+                              core.margin_work(count, size))
+        return Ray.from_infos(infos, x)

@@ -23,12 +23,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _core
-from ..arm.capacity import arm_buffer, capacity_slabs, cylinder_map
-from ..solvers.native import fixture
-from .holdable import INFO_SIZE, HoldableSet, Ray
+from .. import core
+from ..arm.capacity import capacity_slabs, cylinder_map
+from ..core import ffi, lib
+from .holdable import HoldableSet, Ray, margin_options
 from .pose import Settled, settle_many
-from .solve import SETTLED_SIZE, frames
+from .solve import hardware
 
 AXES: tuple[tuple[str, int, float], ...] = tuple(
     (f"{sign}{axis}0 {kind}", 3 * k + j, 1.0 if sign == "+" else -1.0)
@@ -223,20 +223,26 @@ def worst_settled(outcome, weight, tol: float = 1e-10, start=None) -> Settled:
     at the pose of the forces where the ray leaves H, from the outcome's forces' pose."""
     problem, arms = outcome.problem, outcome.arms
     gravity = np.ascontiguousarray(outcome.gravity_mps2, dtype=float)
-    x = np.empty((problem.count, problem.size))
-    q_map, q, settled, info = np.empty((problem.count, 4)), np.empty((problem.count, 4)), \
-        np.empty(SETTLED_SIZE), np.empty(INFO_SIZE)
-    _core.margin_settled(
-        fixture(problem), frames(problem), arm_buffer(arms.arrays), gravity,
-        np.ascontiguousarray(problem.wrench), np.ascontiguousarray(weight, dtype=float),
-        np.ascontiguousarray(outcome.result.x, dtype=float), None,
-        None if start is None else np.ascontiguousarray(start, dtype=float),
-        (x, q_map, q, settled), info, tol=float(tol))
+    count, size = problem.count, problem.size
+    x, q_map, q = np.empty((count, size)), np.empty((count, 4)), np.empty((count, 4))
+    views = [core.writable(a) for a in (x, q_map, q)]
+    out = ffi.new("twin_settled *", dict(zip(("x", "q_map", "q"), views)))
+    info = ffi.new("twin_margin_info[]", 1)
+    hw, keep = hardware(problem, arms, gravity)
+    forces = np.ascontiguousarray(outcome.result.x, dtype=float)
+    lib.twin_margin_settled(
+        core.fixture(problem), hw, core.doubles(np.ascontiguousarray(problem.wrench), 6, "w"),
+        core.doubles(np.ascontiguousarray(weight, dtype=float), 6, "weight"),
+        core.doubles(forces, count * size, "x_start"), ffi.NULL,
+        ffi.NULL if start is None else core.doubles(np.ascontiguousarray(start, dtype=float), 6,
+                                                    "start"),
+        margin_options(tol), info, out, core.objective_work(count, size))
+    del keep
     cmap = cylinder_map(arms.arrays, q_map, gravity)
     hold = HoldableSet(problem, *capacity_slabs(problem, cmap))
-    ray = Ray.from_info(info[None], x[None])
-    return Settled(_Answer(ray, x, hold), cmap, q, float(settled[8]), int(settled[3]),
-                   bool(settled[0]))
+    ray = Ray.from_infos(info, x[None])
+    return Settled(_Answer(ray, x, hold), cmap, q, float(out.error_Pa), int(out.rounds),
+                   bool(out.settled))
 
 
 def _margin(problem, name: str, unit: str, direction, settled) -> DirectionMargin:

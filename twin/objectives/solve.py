@@ -4,7 +4,7 @@ With the rod-force map of each arm at its pose (:mod:`twin.arm.capacity`), the p
 clamp i is :math:`p_i = \max(F_i / (\eta A_c), -F_i / (\eta A_r))`, F_i affine in the clamp
 force, and the arm delivers f_i when :math:`-F_\text{ret} \le F_i \le F_\text{clamp}` (supply
 and rod-force rating). Both objectives keep G f = w and every contact strictly inside its
-friction cone, and both are solved in one call of the compiled core (``twin._core.objective``,
+friction cone, and both are solved in one call of the compiled core (``twin_solve_objective``,
 twin/native/objectives.c: its barrier drivers and active-set finish, the arm statics of arm.c),
 with the map re-taken at the pose of each answer until it no longer moves (the pose rounds of
 :mod:`.pose`, in C):
@@ -34,8 +34,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _core
-from ..arm.capacity import arm_buffer, cylinder_map
+from .. import core
+from ..arm.capacity import arm_structs, cylinder_map
+from ..core import ffi, lib
 from ..errors import CapacityExceeded, InfeasibleLoad, ScenarioError, SolverError
 from ..initial import Start, initial_force
 from ..objective import is_interior, phi
@@ -65,10 +66,6 @@ tolerance, so that the full statics of its forces find every arm within its capa
 STATUS = {0: "ok", 1: "not-settled", 2: "failed", 3: "over-capacity", 4: "invalid"}
 """``twin_objective_status`` (twin/native/objectives.h) by name."""
 
-SETTLED_SIZE = 17
-"""Doubles of a settled answer's scalars (twin/native/py_objectives.c)."""
-
-
 def _native():
     from ..solvers import native
 
@@ -79,15 +76,23 @@ def _rows(rows):
     return _native().Rows(rows.contact, rows.c, rows.d, rows.e)
 
 
-def frames(problem) -> tuple:
-    """The contact frames the core needs: (normals (N, 3), tangents (N, 6), N per unit)."""
-    f = problem.frames
+def hardware(problem, arms, gravity) -> tuple:
+    """The core's ``twin_hardware`` (contact frames, the arms as ``twin_arm`` structs, the
+    gravity they feel) and the arrays it points into (keep them alive while it is used)."""
+    f, count = problem.frames, problem.count
+    normals = np.ascontiguousarray(f.normals, dtype=float)
     if problem.size > 1:
-        tangents = np.concatenate([f.tangents_1, f.tangents_2], axis=1)
+        tangents = np.ascontiguousarray(np.concatenate([f.tangents_1, f.tangents_2], axis=1))
     else:
-        tangents = np.zeros((problem.count, 6))
-    return (np.ascontiguousarray(f.normals, dtype=float), np.ascontiguousarray(tangents),
-            float(problem.scale))
+        tangents = np.zeros((count, 6))
+    structs, buffer = arm_structs(arms.arrays)
+    views = [core.doubles(normals, 3 * count, "normals"),
+             core.doubles(tangents, 6 * count, "tangents")]
+    hw = ffi.new("twin_hardware *", {
+        "count": count, "size": problem.size, "normals": views[0], "tangents": views[1],
+        "scale": float(problem.scale), "arms": structs,
+        "gravity": [float(g) for g in np.asarray(gravity, dtype=float).reshape(3)]})
+    return hw, [normals, tangents, structs, buffer, views]
 
 
 @dataclass(frozen=True)
@@ -163,35 +168,49 @@ class ChainAnswer:
         return self.status == "converged"
 
 
-def _buffers(problem) -> tuple:
-    return (np.empty((problem.count, problem.size)), np.empty((problem.count, 4)),
-            np.empty((problem.count, 4)), np.empty(SETTLED_SIZE))
+class _Answer:
+    """A ``twin_settled`` and the arrays it writes: x (N, k + 1), q_map and q (N, 4)."""
 
+    def __init__(self, problem):
+        self.x = np.empty((problem.count, problem.size))
+        self.q_map, self.q = np.empty((problem.count, 4)), np.empty((problem.count, 4))
+        self._views = [core.writable(a) for a in (self.x, self.q_map, self.q)]
+        self.struct = ffi.new("twin_settled *", dict(zip(("x", "q_map", "q"), self._views)))
 
-def _settled(arms, gravity, buffers, with_t: bool) -> Settled:
-    x, q_map, q, info = buffers
-    answer = ChainAnswer(
-        x=x, t=float(info[6]) if with_t else None, t_star=float(info[5]) if with_t else None,
-        phi=float(info[9]), status=_native().STATUS.get(int(info[1]), "stalled"),
-        iterations=int(info[2]), kkt=float(info[10]), nu=info[11:17].copy(),
-        rating_limited=bool(info[4]))
-    return Settled(answer, cylinder_map(arms.arrays, q_map, gravity), q, float(info[8]),
-                   int(info[3]), bool(info[0]))
+    def settled(self, arms, gravity, with_t: bool) -> Settled:
+        """The settled answer, its fields read by name."""
+        s = self.struct
+        answer = ChainAnswer(
+            x=self.x, t=float(s.t) if with_t else None, t_star=float(s.t_star) if with_t else None,
+            phi=float(s.phi), status=core.STATUS.get(s.core_status, "stalled"),
+            iterations=int(s.iterations), kkt=float(s.kkt), nu=core.array(s.nu),
+            rating_limited=bool(s.rating_limited))
+        return Settled(answer, cylinder_map(arms.arrays, self.q_map, gravity), self.q,
+                       float(s.error_Pa), int(s.rounds), bool(s.settled))
 
 
 def _chain(problem, arms, gravity, kind: str, x0: np.ndarray, q_start=None):
     """The core's chain (twin_solve_objective): (status name, least Settled, answer Settled)."""
-    least = _buffers(problem)
-    answer = _buffers(problem) if kind == "paper-limited" else None
-    status = _core.objective(
-        _native().fixture(problem), frames(problem), arm_buffer(arms.arrays),
-        np.ascontiguousarray(gravity, dtype=float), np.ascontiguousarray(problem.wrench),
-        KIND_CODES[kind], np.ascontiguousarray(x0, dtype=float),
-        None if q_start is None else np.ascontiguousarray(q_start, dtype=float), least, answer)
-    if status == 4:
+    least = _Answer(problem)
+    answer = _Answer(problem) if kind == "paper-limited" else None
+    hw, keep = hardware(problem, arms, gravity)
+    m = problem.count * problem.size
+    x0 = np.ascontiguousarray(x0, dtype=float)
+    start = (ffi.NULL if q_start is None else
+             core.doubles(np.ascontiguousarray(q_start, dtype=float), 4 * problem.count,
+                          "q_start"))
+    options = ffi.new("twin_barrier_options *")
+    lib.twin_default_barrier_options(options)
+    status = lib.twin_solve_objective(
+        core.fixture(problem), hw, core.doubles(np.ascontiguousarray(problem.wrench), 6, "w"),
+        KIND_CODES[kind], core.doubles(x0, m, "x0"), start, options, least.struct,
+        ffi.NULL if answer is None else answer.struct,
+        core.objective_work(problem.count, problem.size))
+    del keep
+    if status == lib.TWIN_OBJECTIVE_INVALID:
         raise SolverError(f"{kind}: the core refused the problem (a start outside a cone?)")
-    return (STATUS[status], _settled(arms, gravity, least, True),
-            None if answer is None else _settled(arms, gravity, answer, False))
+    return (STATUS[status], least.settled(arms, gravity, True),
+            None if answer is None else answer.settled(arms, gravity, False))
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ algorithm's name, a :class:`~twin.initial.Start`, or a previous
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 
@@ -20,10 +21,12 @@ import numpy as np
 
 from ..errors import SolverError
 from ..initial import Start, default_start, initial_force, project_to_equilibrium
+from ..initial.cone import WEAK_CLOSURE
 from ..objective import gradient, is_interior, phi
 from ..problem import ForceProblem
+from . import native
 from .backend import STATUSES, Method, MethodOutcome
-from .newton import newton_method
+from .newton import newton_method, newton_outcome
 from .result import ForceResult, History, Iterate
 
 
@@ -128,13 +131,19 @@ def solve(
     tol = entry.tol if tol is None else tol
     max_iter = entry.max_iter if max_iter is None else max_iter
     t0 = time.perf_counter()
-    x0, init_name = _start(problem, init, method)
-    if not is_interior(x0, problem.mu):
-        raise SolverError(
-            f"the start from {init_name!r} is not strictly inside every friction cone")
+    cold = (native.solve_cold(problem, tol, max_iter, WEAK_CLOSURE)
+            if method == "newton" and init is None else None)
+    if cold is not None:  # squeeze, start and iterations in one call of the core
+        x0, init_name, phi0 = cold.x0, "closure", cold.phi0
+    else:
+        x0, init_name = _start(problem, init, method)
+        if not is_interior(x0, problem.mu):
+            raise SolverError(
+                f"the start from {init_name!r} is not strictly inside every friction cone")
+        phi0 = float(phi(x0, problem.mu, problem.wp, problem.wi))
 
     history = History()
-    history.append(x0, float(phi(x0, problem.mu, problem.wp, problem.wi)), 0.0)
+    history.append(x0, phi0, 0.0)
     last = {"x": x0}
 
     def on_iterate(it, x, f, alpha):
@@ -144,7 +153,14 @@ def solve(
             callback(Iterate(it, np.array(x, copy=True), float(f)))
 
     try:
-        out = entry.run(problem, x0, tol=tol, max_iter=max_iter, on_iterate=on_iterate)
+        if method == "newton":  # the core's traced run: the history in one piece, no replay
+            run = cold.run if cold is not None else native.newton(
+                problem, problem.wrench[None], x0[None], tol=tol, max_iter=max_iter, trace=True)
+            out = newton_outcome(run, tol, on_iterate if callback is not None else None)
+            if callback is None:
+                history.extend(run.trace_x, run.trace_phi, run.trace_step)
+        else:
+            out = entry.run(problem, x0, tol=tol, max_iter=max_iter, on_iterate=on_iterate)
     except StopIteration:
         x = np.array(last["x"], copy=True)
         iterations = len(history.objective) - 1
@@ -159,11 +175,14 @@ def solve(
     else:
         kkt, nu = out.kkt_residual, out.multipliers
     x = np.asarray(out.x)
+    # the core's phi is finite exactly when every contact is strictly inside its cone
+    interior = (math.isfinite(out.objective) if method == "newton"
+                else bool(is_interior(x, problem.mu)))
     return ForceResult(
         problem=problem,
         x=x,
         objective=float(out.objective),
-        converged=out.status == "converged" and bool(is_interior(x, problem.mu)),
+        converged=out.status == "converged" and interior,
         status=out.status,
         message=out.message,
         iterations=int(out.iterations),

@@ -1,9 +1,9 @@
-r"""The compiled solver core from Python: :mod:`twin._core`, built from ``twin/native``.
+r"""The compiled solver core from Python: ``twin_core.h``'s functions through :mod:`twin.core`.
 
 The core is portable C99 (libm only; ``twin/native/twin_core.h`` states the math, layouts
-and status codes), compiled at ``pip install`` into a plain CPython extension that reads and
-writes C-contiguous float64 buffers. This module allocates the numpy outputs and passes them
-in; nothing is compiled at run time.
+and status codes), compiled at ``pip install`` by cffi from that header (no run-time
+compilation). This module allocates the numpy outputs, hands the core pointers to their data
+(no copies) and reads the core's result structs (``twin_info``) by field name.
 
 Shapes and units: a fixture has N contacts of k + 1 components (``problem.size``); forces x
 are (N, k + 1) contact-frame components and loads w (6,) wrenches (force, moment about the
@@ -41,61 +41,74 @@ objective unit):
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
-from .. import _core
+from .. import core
+from ..closure import closure_start
+from ..core import ffi, lib
 from ..problem import ForceProblem
 
-STATUS = {
-    _core.CONVERGED: "converged",
-    _core.MAX_ITER: "max-iterations",
-    _core.STALLED: "stalled",
-    _core.NOT_INTERIOR: "not-interior",
-    _core.INVALID: "invalid",
-}
+__all__ = ["STATUS", "BarrierSolution", "NewtonRun", "Rows", "closure_start", "fixture",
+           "limited", "min_peak", "newton", "polish", "solve_cold"]
+
+Array = NDArray[np.float64]
+
+STATUS = core.STATUS
 """Names of the core's status codes (``twin_status`` in twin_core.h)."""
 
 
-def _doubles(a) -> np.ndarray:
+def _doubles(a: Any) -> Array:
     return np.ascontiguousarray(a, dtype=np.float64)
 
 
-def fixture(problem: ForceProblem) -> tuple:
-    """The core's ``twin_fixture``: (blocks G_i (N, 6, k+1), N, k+1, mu, W_p, W_i)."""
-    return (_doubles(problem.blocks), problem.count, problem.size, float(problem.mu),
-            float(problem.wp), float(problem.wi))
+def fixture(problem: ForceProblem) -> Any:
+    """The core's ``twin_fixture`` of the problem (:func:`twin.core.fixture`, cached on it)."""
+    return core.fixture(problem)
 
 
 # --- per-contact kernels -------------------------------------------------------------------
 
-def phi_case(x: np.ndarray, mu: float, wp: float, wi: float) -> float:
+def _kernel(x: Any, mu: float, wp: float, wi: float) -> tuple[Array, Any, Any]:
+    """x as (N, k + 1) float64 and the ``twin_fixture`` of its N contacts (no G_i needed)."""
+    x = _doubles(x)
+    size = x.shape[-1] if x.ndim else 0
+    if size not in (1, 3, 4):
+        raise ValueError(f"size {size} must be 1, 3 or 4 (components per contact)")
+    fx = ffi.new("twin_fixture *", {"count": x.size // size, "size": size, "mu": float(mu),
+                                    "wp": float(wp), "wi": float(wi)})
+    return x, fx, core.doubles(x)
+
+
+def phi_case(x: Any, mu: float, wp: float, wi: float) -> float:
     """phi of Eq. 14 at x (N, k + 1) [unit]; inf if a contact is not strictly inside its cone."""
-    x = _doubles(x)
-    return _core.phi(x, x.shape[-1], float(mu), float(wp), float(wi))
+    _, fx, px = _kernel(x, mu, wp, wi)
+    return float(lib.twin_phi(fx, px))
 
 
-def gradient_hessian_case(x: np.ndarray, mu: float, wp: float, wi: float):
+def gradient_hessian_case(x: Any, mu: float, wp: float, wi: float) -> tuple[Array, Array]:
     """Gradient (N, k + 1) and Hessian blocks (N, k + 1, k + 1) of phi at an interior x."""
-    x = _doubles(x)
+    x, fx, px = _kernel(x, mu, wp, wi)
     g = np.empty_like(x)
     H = np.empty(x.shape + (x.shape[-1],))
-    _core.gradient_hessian(x, x.shape[-1], float(mu), float(wp), float(wi), g, H)
+    lib.twin_gradient_hessian(fx, px, core.writable(g), core.writable(H))
     return g, H
 
 
-def hessian_factor_case(x: np.ndarray, mu: float, wi: float) -> np.ndarray:
+def hessian_factor_case(x: Any, mu: float, wi: float) -> Array:
     """F (N, k + 1, k + 1) with H_i^-1 = F_i F_i^T, from the cone eigen-coordinates of P_i."""
-    x = _doubles(x)
+    x, fx, px = _kernel(x, mu, 0.0, wi)
     F = np.empty(x.shape + (x.shape[-1],))
-    _core.hessian_factor(x, x.shape[-1], float(mu), float(wi), F)
+    lib.twin_hessian_factor(fx, px, core.writable(F))
     return F
 
 
-def max_step_case(x: np.ndarray, dx: np.ndarray, mu: float) -> float:
+def max_step_case(x: Any, dx: Any, mu: float) -> float:
     """Largest alpha with x + alpha dx inside every cone; inf if the step never leaves one."""
-    x = _doubles(x)
-    return _core.max_step(x, _doubles(dx), x.shape[-1], float(mu))
+    x, fx, px = _kernel(x, mu, 0.0, 0.0)
+    return float(lib.twin_max_step(fx, px, core.doubles(_doubles(dx), x.size, "dx")))
 
 
 # --- Newton's method and the start ---------------------------------------------------------
@@ -117,38 +130,56 @@ class NewtonRun:
         trace_phi: With ``trace``: phi at each, (K,) [unit]; else None.
     """
 
-    x: np.ndarray
-    phi: np.ndarray
-    kkt: np.ndarray
-    iterations: np.ndarray
-    nu: np.ndarray
-    status: np.ndarray
-    decrement: np.ndarray
-    trace_x: np.ndarray | None = None
-    trace_step: np.ndarray | None = None
-    trace_phi: np.ndarray | None = None
+    x: Array
+    phi: Array
+    kkt: Array
+    iterations: NDArray[np.intc]
+    nu: Array
+    status: NDArray[np.intc]
+    decrement: Array
+    trace_x: Array | None = None
+    trace_step: Array | None = None
+    trace_phi: Array | None = None
 
     @property
-    def converged(self) -> np.ndarray:
+    def converged(self) -> NDArray[np.bool_]:
         """True where the stopping test held, (B,)."""
-        return self.status == _core.CONVERGED
+        return self.status == lib.TWIN_CONVERGED
+
+    @classmethod
+    def from_infos(cls, X: Array, infos: Any, trace: tuple[Array, Array, Array] | None = None
+                   ) -> NewtonRun:
+        """The run of B cases from their ``twin_info`` structs (read by field name)."""
+        info = core.records(infos, "twin_info")
+        if len(info) != len(X):
+            info = info[:len(X)]
+        iterations = info["iterations"]
+        if trace is not None:
+            k = int(iterations[0])
+            trace = (trace[0][:k], trace[1][:k], trace[2][:k])
+        return cls(X, info["phi"], info["kkt"], iterations, info["nu"], info["status"],
+                   info["decrement"], *(trace or (None, None, None)))
 
 
-def _info_fields(info: np.ndarray) -> dict:
-    """The info rows of the core (status, iterations, phi, objective, kkt, t, decrement, nu)."""
-    return {
-        "status": info[:, 0].astype(int),
-        "iterations": info[:, 1].astype(int),
-        "phi": info[:, 2].copy(),
-        "objective": info[:, 3].copy(),
-        "kkt": info[:, 4].copy(),
-        "t": info[:, 5].copy(),
-        "decrement": info[:, 6].copy(),
-        "nu": info[:, 7:13].copy(),
-    }
+_OPTIONS: dict[tuple[float, int], Any] = {}
 
 
-def newton(problem: ForceProblem, wrenches: np.ndarray, X0: np.ndarray, tol: float = 1e-11,
+def options(tol: float = 1e-11, max_iter: int = 100) -> Any:
+    """``twin_options`` with the core's defaults, ``tol`` and ``max_iter`` set (one struct per
+    pair, kept: the core only reads it)."""
+    key = (tol, max_iter)
+    out = _OPTIONS.get(key)
+    if out is None:
+        out = ffi.new("twin_options *")
+        lib.twin_default_options(out)
+        out.tol = float(tol)
+        out.max_iter = int(max_iter)
+        if len(_OPTIONS) < 64:
+            _OPTIONS[key] = out
+    return out
+
+
+def newton(problem: ForceProblem, wrenches: Any, X0: Any, tol: float = 1e-11,
            max_iter: int = 100, trace: bool = False) -> NewtonRun:
     """Newton's method on Eq. 13 for B loads (``twin_newton``; see :mod:`twin.solvers.newton`).
 
@@ -162,42 +193,74 @@ def newton(problem: ForceProblem, wrenches: np.ndarray, X0: np.ndarray, tol: flo
         trace: Record every iterate (B = 1 only).
     """
     W = _doubles(wrenches).reshape(-1, 6)
-    X = np.array(X0, dtype=np.float64, order="C", copy=True).reshape(len(W), problem.count,
-                                                                       problem.size)
-    info = np.empty((len(W), _core.INFO_SIZE))
-    record = None
+    B, count, size = len(W), problem.count, problem.size
+    m = count * size
+    X = np.array(X0, dtype=np.float64, order="C", copy=True).reshape(B, count, size)
+    infos = ffi.new("twin_info[]", max(B, 1))
+    record, c_trace = None, ffi.NULL
     if trace:
-        if len(W) != 1:
+        if B != 1:
             raise ValueError("a trace needs a single case (B = 1)")
         record = (np.empty((max_iter,) + X.shape[1:]), np.empty(max_iter), np.empty(max_iter))
-    _core.newton(fixture(problem), W, X, info, tol=float(tol), max_iter=int(max_iter),
-                 trace=record)
-    fields = _info_fields(info)
-    if trace:
-        record = tuple(a[:fields["iterations"][0]] for a in record)
-    return NewtonRun(X, fields["phi"], fields["kkt"], fields["iterations"], fields["nu"],
-                     fields["status"], fields["decrement"], *(record or (None, None, None)))
+        c_trace = ffi.new("twin_trace *", {"capacity": max_iter, "x": core.writable(record[0]),
+                                           "step": core.writable(record[1]),
+                                           "phi": core.writable(record[2])})
+    fx, opts, ws = fixture(problem), options(tol, max_iter), core.workspace(count, size)
+    pw, px = core.doubles(W), core.writable(X)
+    for b in range(B):
+        lib.twin_newton(fx, pw + 6 * b, px + m * b, opts, infos + b, ws, c_trace)
+    return NewtonRun.from_infos(X, infos, record)
 
 
-def closure_start(problem: ForceProblem, wrenches: np.ndarray, squeeze: np.ndarray) -> np.ndarray:
-    r"""Strictly feasible starts :math:`G^+ w + \beta x_c` for B loads (``twin_closure_start``).
+@dataclass(frozen=True)
+class ColdRun:
+    """:func:`solve_cold`'s answer: Newton's run (B = 1, traced) from the closure start x0."""
 
-    Args:
-        problem: The fixture.
-        wrenches: Loads w, (B, 6) [unit].
-        squeeze: Internal force x_c, G x_c = 0 strictly inside every cone, (N, k + 1) [unit].
+    run: NewtonRun
+    x0: Array
+    phi0: float
 
-    Returns:
-        Starts, (B, N, k + 1) [unit]: beta is twice the smallest value putting every contact
-        inside, plus 1e-6 max |G^+ w|.
 
-    Raises:
-        ValueError: the squeeze is not strictly inside every cone.
+_UNKNOWN = object()
+
+
+def solve_cold(problem: ForceProblem, tol: float = 1e-11, max_iter: int = 100,
+               weak: float = 1e-3) -> ColdRun | None:
+    """The default cold solve in one call of the core (``twin_solve_cold``): the squeeze, the
+    closure start from it and Newton's iterations (traced), for the problem's own load.
+
+    The squeeze is computed once per fixture and kept as ``problem.squeeze``. None when the
+    fixture needs a cone program instead: no closed-form squeeze (the program decides
+    whether the fixture closes), a squeeze closing weakly (smallest cone margin below
+    ``weak`` times its largest force: :data:`twin.initial.cone.WEAK_CLOSURE`), or a problem
+    already known to have no squeeze.
     """
-    W = _doubles(wrenches).reshape(-1, 6)
-    X = np.empty((len(W), problem.count, problem.size))
-    _core.closure_start(fixture(problem), _doubles(squeeze), W, X)
-    return X
+    cached = problem.__dict__.get("squeeze", _UNKNOWN)
+    if cached is None:
+        return None
+    count, size = problem.count, problem.size
+    known = cached is not _UNKNOWN
+    squeeze = (np.ascontiguousarray(cached, dtype=np.float64) if known
+               else np.empty((count, size)))
+    x0, X = np.empty((count, size)), np.empty((1, count, size))
+    record = (np.empty((max_iter, count, size)), np.empty(max_iter), np.empty(max_iter))
+    views = [core.writable(a) for a in record]
+    c_trace = ffi.new("twin_trace *", {"capacity": max_iter, "x": views[0], "step": views[1],
+                                       "phi": views[2]})
+    info = ffi.new("twin_info[]", 1)
+    fx, px0 = fixture(problem), core.writable(x0)
+    status = lib.twin_solve_cold(
+        fx, core.doubles(_doubles(problem.wrench), 6, "w"),
+        core.doubles(squeeze) if known else core.writable(squeeze), int(known), float(weak),
+        px0, core.writable(X), options(tol, max_iter), info, core.workspace(count, size),
+        c_trace)
+    if status == lib.TWIN_COLD_NO_SQUEEZE:
+        return None
+    if not known and status in (lib.TWIN_COLD_SOLVED, lib.TWIN_COLD_WEAK_SQUEEZE):
+        problem.__dict__["squeeze"] = squeeze  # the cached_property's own slot
+    if status != lib.TWIN_COLD_SOLVED:
+        return None
+    return ColdRun(NewtonRun.from_infos(X, info, record), x0, float(lib.twin_phi(fx, px0)))
 
 
 # --- rows and the barrier drivers ----------------------------------------------------------
@@ -214,12 +277,12 @@ class Rows:
             :func:`min_peak` needs every e_r >= 0 and one > 0 (t bounds the rows from above).
     """
 
-    contact: np.ndarray
-    c: np.ndarray
-    d: np.ndarray
-    e: np.ndarray
+    contact: NDArray[np.intc]
+    c: Array
+    d: Array
+    e: Array
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         R = len(self.d)
         object.__setattr__(self, "contact", np.ascontiguousarray(self.contact, dtype=np.intc))
         object.__setattr__(self, "c", np.atleast_2d(_doubles(self.c)))
@@ -229,14 +292,21 @@ class Rows:
             raise ValueError(f"rows: {self.contact.shape[0]} contact indices and "
                              f"{self.c.shape[0]} rows of c for {R} bounds d")
 
-    def values(self, x: np.ndarray) -> np.ndarray:
+    def values(self, x: Any) -> Array:
         """c_r . x_i(r) for contact components x (N, k + 1), (R,) [row unit]."""
-        return np.einsum("rj,rj->r", self.c, np.asarray(x)[self.contact])
+        values: Array = np.einsum("rj,rj->r", self.c, np.asarray(x)[self.contact])
+        return values
 
-    def _tuple(self, size: int, t: float) -> tuple:
+    def struct(self, size: int, t: float) -> tuple[Any, list[Any]]:
+        """The core's ``twin_rows`` at t, and the views it points into (keep them alive)."""
         if self.c.shape[1] != size:
             raise ValueError(f"rows: c has {self.c.shape[1]} columns, the contacts {size}")
-        return self.contact, self.c, self.d, self.e, float(t)
+        R = len(self.d)
+        views = [core.ints(self.contact, R, "rows.contact"), core.doubles(self.c, R * size,
+                 "rows.c"), core.doubles(self.d, R, "rows.d"), core.doubles(self.e, R, "rows.e")]
+        rows = ffi.new("twin_rows *", {"count": R, "contact": views[0], "c": views[1],
+                                       "d": views[2], "e": views[3], "t": float(t)})
+        return rows, views
 
 
 @dataclass(frozen=True)
@@ -260,35 +330,58 @@ class BarrierSolution:
             G^T nu (0 on free rows), (R,) [objective unit per row unit].
     """
 
-    x: np.ndarray
+    x: Array
     t: float
     phi: float
     status: str
     iterations: int
     kkt: float
-    nu: np.ndarray
-    slack: np.ndarray
-    active: np.ndarray | None = None
-    multipliers: np.ndarray | None = None
+    nu: Array
+    slack: Array
+    active: NDArray[np.bool_] | None = None
+    multipliers: Array | None = None
 
     @property
     def converged(self) -> bool:
         return self.status == "converged"
 
+    @classmethod
+    def from_info(cls, info: Any, x: Array, slack: Array, active: NDArray[np.bool_] | None = None,
+                  multipliers: Array | None = None) -> BarrierSolution:
+        """The solution from the core's ``twin_info`` (read by field name)."""
+        return cls(x, float(info.t), float(info.phi), STATUS.get(info.status, "invalid"),
+                   int(info.iterations), float(info.kkt), core.array(info.nu), slack, active,
+                   multipliers)
 
-def _run_driver(solve, problem: ForceProblem, rows: Rows, x0: np.ndarray, t: float,
-                **options) -> BarrierSolution:
-    x = np.array(x0, dtype=np.float64, order="C", copy=True).reshape(problem.count, problem.size)
-    info = np.empty((1, _core.INFO_SIZE))
+
+def barrier_options(tol: float = 1e-11, gap_rtol: float = 1e-10, t_rtol: float = 1e-9,
+                    tie_break: bool = True, finish: bool = True) -> Any:
+    """``twin_barrier_options`` with the core's defaults and the given fields set."""
+    out = ffi.new("twin_barrier_options *")
+    lib.twin_default_barrier_options(out)
+    out.newton.tol = float(tol)
+    out.gap_rtol = float(gap_rtol)
+    out.t_rtol = float(t_rtol)
+    out.tie_break = int(bool(tie_break))
+    out.finish = int(bool(finish))
+    return out
+
+
+def _run_driver(solve: Any, problem: ForceProblem, rows: Rows, x0: Any, t: float,
+                **settings: Any) -> BarrierSolution:
+    count, size = problem.count, problem.size
+    x = np.array(x0, dtype=np.float64, order="C", copy=True).reshape(count, size)
     slack = np.empty(len(rows.d))
-    solve(fixture(problem), _doubles(problem.wrench), rows._tuple(problem.size, t), x, info,
-          slack, **{k: v if isinstance(v, bool) else float(v) for k, v in options.items()})
-    f = _info_fields(info)
-    return BarrierSolution(x, float(f["t"][0]), float(f["phi"][0]), STATUS[f["status"][0]],
-                           int(f["iterations"][0]), float(f["kkt"][0]), f["nu"][0], slack)
+    c_rows, views = rows.struct(size, t)
+    info = ffi.new("twin_info *")
+    solve(fixture(problem), core.doubles(_doubles(problem.wrench), 6, "w"), c_rows,
+          core.writable(x), barrier_options(**settings), info, core.writable(slack),
+          core.workspace(count, size, len(rows.d)))
+    del views
+    return BarrierSolution.from_info(info, x, slack)
 
 
-def limited(problem: ForceProblem, rows: Rows, x0: np.ndarray, t: float = 0.0,
+def limited(problem: ForceProblem, rows: Rows, x0: Any, t: float = 0.0,
             gap_rtol: float = 1e-10, tol: float = 1e-11, finish: bool = True) -> BarrierSolution:
     r"""The Eq. 14 optimum within the rows: min phi s.t. G x = w, cones, c_r . x <= d_r + e_r t.
 
@@ -308,11 +401,11 @@ def limited(problem: ForceProblem, rows: Rows, x0: np.ndarray, t: float = 0.0,
         tol: Relative KKT tolerance of the last stage.
         finish: Run the active-set finish after the path.
     """
-    return _run_driver(_core.limited, problem, rows, x0, t, gap_rtol=gap_rtol, tol=tol,
-                       finish=bool(finish))
+    return _run_driver(lib.twin_solve_limited, problem, rows, x0, t, gap_rtol=gap_rtol,
+                       tol=tol, finish=finish)
 
 
-def min_peak(problem: ForceProblem, rows: Rows, x0: np.ndarray, t_rtol: float = 1e-9,
+def min_peak(problem: ForceProblem, rows: Rows, x0: Any, t_rtol: float = 1e-9,
              gap_rtol: float = 1e-10, tol: float = 1e-11,
              tie_break: bool = True) -> BarrierSolution:
     r"""The least t with c_r . x <= d_r + e_r t for every row, then Eq. 14 within it.
@@ -336,11 +429,11 @@ def min_peak(problem: ForceProblem, rows: Rows, x0: np.ndarray, t_rtol: float = 
     Returns:
         The solution; ``t`` is t_final (t* = t / (1 + t_rtol / 2)).
     """
-    return _run_driver(_core.min_peak, problem, rows, x0, 0.0, t_rtol=t_rtol, gap_rtol=gap_rtol,
-                       tol=tol, tie_break=bool(tie_break))
+    return _run_driver(lib.twin_solve_min_peak, problem, rows, x0, 0.0, t_rtol=t_rtol,
+                       gap_rtol=gap_rtol, tol=tol, tie_break=tie_break)
 
 
-def polish(problem: ForceProblem, rows: Rows, x0: np.ndarray, active, t: float = 0.0
+def polish(problem: ForceProblem, rows: Rows, x0: Any, active: Any, t: float = 0.0
            ) -> BarrierSolution:
     r"""The limited optimum by Newton's method with the ``active`` rows as equalities.
 
@@ -364,15 +457,18 @@ def polish(problem: ForceProblem, rows: Rows, x0: np.ndarray, active, t: float =
         The solution with ``active`` and ``multipliers``; status ``"stalled"`` (x = x0) when the
         active set did not settle or the active rows leave no force that holds the load.
     """
-    x = np.array(x0, dtype=np.float64, order="C", copy=True).reshape(problem.count, problem.size)
-    info = np.empty((1, _core.INFO_SIZE))
-    slack = np.empty(len(rows.d))
+    count, size = problem.count, problem.size
+    R = len(rows.d)
+    x = np.array(x0, dtype=np.float64, order="C", copy=True).reshape(count, size)
+    slack = np.empty(R)
     held = np.ascontiguousarray(np.broadcast_to(np.asarray(active, dtype=bool), slack.shape),
                                 dtype=np.intc)
-    multipliers = np.empty(len(rows.d))
-    _core.polish(fixture(problem), _doubles(problem.wrench), rows._tuple(problem.size, t), x,
-                 info, slack, held, multipliers)
-    f = _info_fields(info)
-    return BarrierSolution(x, float(f["t"][0]), float(f["phi"][0]), STATUS[f["status"][0]],
-                           int(f["iterations"][0]), float(f["kkt"][0]), f["nu"][0], slack,
-                           held.astype(bool), multipliers)
+    multipliers = np.empty(R)
+    c_rows, views = rows.struct(size, t)
+    info = ffi.new("twin_info *")
+    lib.twin_polish_limited(fixture(problem), core.doubles(_doubles(problem.wrench), 6, "w"),
+                            c_rows, core.writable(x), options(), info, core.writable(slack),
+                            core.ints(held, R, "active", out=True), core.writable(multipliers),
+                            core.workspace(count, size, R))
+    del views
+    return BarrierSolution.from_info(info, x, slack, held.astype(bool), multipliers)

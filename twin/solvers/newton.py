@@ -43,6 +43,8 @@ fixture in one call.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from ..problem import ForceProblem
@@ -87,7 +89,8 @@ def newton_batch(
 
 
 def newton_method(problem: ForceProblem, x0: np.ndarray, *, tol: float, max_iter: int,
-                  on_iterate) -> MethodOutcome:
+                  on_iterate: Callable[[int, np.ndarray, float, float], None] | None
+                  ) -> MethodOutcome:
     """One solve from x0 (N, k + 1), as a :class:`~twin.solvers.backend.MethodOutcome`.
 
     ``on_iterate(iteration, x, phi, alpha)`` sees every iterate once the compiled loop has run.
@@ -96,8 +99,19 @@ def newton_method(problem: ForceProblem, x0: np.ndarray, *, tol: float, max_iter
     """
     run = native.newton(problem, problem.wrench[None], x0[None], tol=tol, max_iter=max_iter,
                         trace=True)
-    for it, (xi, alpha, fi) in enumerate(zip(run.trace_x, run.trace_step, run.trace_phi), 1):
-        on_iterate(it, xi, float(fi), float(alpha))
+    return newton_outcome(run, tol, on_iterate)
+
+
+def newton_outcome(run: native.NewtonRun, tol: float,
+                   on_iterate: Callable[[int, np.ndarray, float, float], None] | None = None
+                   ) -> MethodOutcome:
+    """The outcome of a traced single-case run (from :func:`newton_method`, or the cold solve
+    of :func:`twin.solvers.native.solve_cold`), its iterates handed to ``on_iterate`` first."""
+    if on_iterate is not None and run.trace_x is not None:
+        assert run.trace_step is not None and run.trace_phi is not None
+        for it, (xi, alpha, fi) in enumerate(zip(run.trace_x, run.trace_step, run.trace_phi),
+                                              1):
+            on_iterate(it, xi, float(fi), float(alpha))
     it, kkt, status = int(run.iterations[0]), float(run.kkt[0]), native.STATUS[run.status[0]]
     if status == "converged" and kkt < tol:
         message = f"newton converged in {it} iterations: relative KKT residual {kkt:.1e} < {tol:g}"

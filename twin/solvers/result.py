@@ -44,6 +44,16 @@ class History:
         self.objective.append(float(objective))
         self.step.append(float(step))
 
+    def extend(self, x: np.ndarray | None, objective: np.ndarray | None,
+               step: np.ndarray | None) -> None:
+        """Append K iterates at once: x (K, N, k + 1), objective (K,), step (K,) (the arrays
+        become the history's own: the caller gives them up)."""
+        if x is None or objective is None or step is None:
+            return
+        self.x.extend(x)
+        self.objective.extend(objective.tolist())
+        self.step.extend(step.tolist())
+
     def normal_forces(self, scale: float) -> np.ndarray:
         """Normal force of every clamp per iterate, (K + 1, N) [N] for ``scale`` N per unit."""
         return np.asarray(self.x)[..., 0] * scale

@@ -1,0 +1,251 @@
+r"""The compiled core (``twin/native``, C99) from Python: cffi's ``lib`` and ``ffi``, and the
+few helpers every caller uses to hand the core numpy arrays without copying them.
+
+How a C function reaches Python (docs/ARCHITECTURE.md has the whole page):
+
+1. it is declared once, in one of the core's public headers (``twin_core.h``, ``arm.h``,
+   ``margin.h``, ``objectives.h``, ``loop.h``, ``coulomb.h``);
+2. ``pip install`` runs cffi on those headers (``twin/native/build_core.py``: API mode, out of
+   line) and compiles the extension ``twin._core`` from them and the core's C files;
+3. here ``lib.twin_<name>`` calls it: Python ints and floats pass as C numbers, arrays as
+   pointers to their data (:func:`doubles`, :func:`ints`: ``ffi.from_buffer`` views, no copy),
+   structs are ``ffi.new("twin_info *")`` and are read by field name (``info.status``,
+   ``info.nu``; :func:`array` turns an array field into numpy).
+
+The native FMUs compile the same C files (without this layer: no Python on their hosts).
+cffi releases the GIL during every call. Scratch memory (workspaces) is cached per thread
+(:func:`workspace`, :func:`objective_work`), so no call allocates it again.
+
+Modules that call the core import this one, never ``twin._core``.
+"""
+
+from __future__ import annotations
+
+import threading
+from typing import Any
+
+import numpy as np
+
+from ._core import ffi, lib
+
+__all__ = ["STATUS", "array", "doubles", "ffi", "fixture", "ints", "lib", "loop_jacobian",
+           "loop_rhs", "loop_size", "margin_work", "objective_work", "record_dtype", "records",
+           "return_map", "workspace", "writable"]
+
+STATUS = {
+    lib.TWIN_CONVERGED: "converged",
+    lib.TWIN_MAX_ITER: "max-iterations",
+    lib.TWIN_STALLED: "stalled",
+    lib.TWIN_NOT_INTERIOR: "not-interior",
+    lib.TWIN_INVALID: "invalid",
+}
+"""Names of the core's status codes (``enum twin_status``, twin_core.h)."""
+
+
+_F64, _INT = np.dtype(np.float64), np.dtype(np.intc)
+
+
+def _view(ctype: str, a: Any, dtype: np.dtype, count: int | None, name: str, out: bool) -> Any:
+    """``ffi.from_buffer(ctype, a)`` after the checks the core cannot make itself."""
+    fast = a.__class__ is np.ndarray and a.dtype is dtype  # the common case, checked first
+    if not fast and not (isinstance(a, np.ndarray) and a.dtype == dtype):
+        got = (f"{a.dtype} array of shape {a.shape}" if isinstance(a, np.ndarray)
+               else type(a).__name__)
+        raise ValueError(f"{name}: expected a C-contiguous {dtype.name} array, got {got}")
+    try:
+        view = ffi.from_buffer(ctype, a, require_writable=out)
+    except ValueError as exc:  # not C-contiguous, or read-only where the core writes
+        why = ("the core writes this array, and it is read-only" if "read-only" in str(exc)
+               else f"expected a C-contiguous {dtype.name} array, got strides {a.strides}")
+        raise ValueError(f"{name}: {why}") from None
+    if count is not None and len(view) != count:
+        raise ValueError(f"{name}: expected {count} values, got {len(view)}")
+    return view
+
+
+def doubles(a: Any, count: int | None = None, name: str = "array") -> Any:
+    """A ``double *`` onto a C-contiguous float64 numpy array's data (no copy).
+
+    Args:
+        a: The array (any shape; the core sees it flat, row-major).
+        count: The number of values the core will read, or None (not checked).
+        name: The argument's name, for the error.
+
+    Raises:
+        ValueError: not a C-contiguous float64 array, or not ``count`` values.
+    """
+    return _view("double[]", a, _F64, count, name, False)
+
+
+def writable(a: Any, count: int | None = None, name: str = "array") -> Any:
+    """:func:`doubles` for an array the core writes (a read-only one is refused)."""
+    return _view("double[]", a, _F64, count, name, True)
+
+
+def ints(a: Any, count: int | None = None, name: str = "array", *, out: bool = False) -> Any:
+    """An ``int *`` onto a C-contiguous int32 (C int) numpy array; ``out``: the core writes it."""
+    return _view("int[]", a, _INT, count, name, out)
+
+
+def array(field: Any) -> np.ndarray:
+    """A C array field of a struct (``info.nu``) as a new numpy array (a copy)."""
+    return np.frombuffer(ffi.buffer(field), dtype=np.float64).copy()
+
+
+_DTYPES: dict[str, np.dtype] = {}
+_SCALARS = {"int": np.intc, "double": np.float64}
+
+
+def record_dtype(ctype: str) -> np.dtype:
+    """The numpy structured dtype of a C struct of ints, doubles and arrays of them, its
+    fields named, placed and sized as cffi reads the struct from the header."""
+    dtype = _DTYPES.get(ctype)
+    if dtype is None:
+        names, formats, offsets = [], [], []
+        for name, field in ffi.typeof(ctype).fields:
+            kind = field.type
+            if kind.kind == "array":
+                formats.append((_SCALARS[kind.item.cname], (kind.length,)))
+            else:
+                formats.append(_SCALARS[kind.cname])
+            names.append(name)
+            offsets.append(field.offset)
+        dtype = np.dtype({"names": names, "formats": formats, "offsets": offsets,
+                          "itemsize": ffi.sizeof(ctype)})
+        _DTYPES[ctype] = dtype
+    return dtype
+
+
+def records(structs: Any, ctype: str) -> np.ndarray:
+    """The structs of a cdata array (``ffi.new("twin_info[]", B)``) as a numpy structured
+    array over the same memory (no copy; it keeps the structs alive): ``records(infos,
+    "twin_info")["phi"]`` is every case's phi, ``["nu"]`` their (B, 6) multipliers."""
+    return np.frombuffer(ffi.buffer(structs), dtype=record_dtype(ctype))
+
+
+def fixture(problem: Any) -> Any:
+    """The core's ``twin_fixture`` of a :class:`~twin.problem.ForceProblem` (cached on it).
+
+    The struct points into the problem's G_i blocks (N, 6, k + 1), which the cache keeps
+    alive; problems that share a fixture (``with_load``) share it.
+    """
+    cached = problem.__dict__.get("_core_fixture")
+    if cached is None:
+        blocks = np.ascontiguousarray(problem.blocks, dtype=np.float64)
+        view = ffi.from_buffer("double[]", blocks)
+        struct = ffi.new("twin_fixture *", {
+            "count": problem.count, "size": problem.size, "mu": float(problem.mu),
+            "wp": float(problem.wp), "wi": float(problem.wi), "blocks": view})
+        cached = (struct, view, blocks)
+        problem.__dict__["_core_fixture"] = cached
+    return cached[0]
+
+
+_local = threading.local()
+
+
+def workspace(count: int, size: int, rows: int = 0) -> Any:
+    """A ``twin_workspace`` for ``count`` contacts of ``size`` components and ``rows`` rows,
+    this thread's (a workspace is not shared between threads running at once); reused, and
+    grown when a call needs more."""
+    held = getattr(_local, "workspace", None)
+    if held is None or held[1] < count or held[2] < size or held[3] < rows:
+        if held is not None:
+            count, size, rows = max(count, held[1]), max(size, held[2]), max(rows, held[3])
+        pointer = lib.twin_workspace_new(count, size, rows)
+        if pointer == ffi.NULL:
+            raise MemoryError(f"twin_workspace_new({count}, {size}, {rows})")
+        held = (ffi.gc(pointer, lib.twin_workspace_free), count, size, rows)
+        _local.workspace = held
+    return held[0]
+
+
+def objective_work(count: int, size: int) -> Any:
+    """This thread's ``twin_objective_work`` for ``count`` contacts of ``size`` components."""
+    held = getattr(_local, "objective_work", None)
+    if held is None or held[1] < count or held[2] < size:
+        if held is not None:
+            count, size = max(count, held[1]), max(size, held[2])
+        pointer = lib.twin_objective_work_new(count, size)
+        if pointer == ffi.NULL:
+            raise MemoryError(f"twin_objective_work_new({count}, {size})")
+        held = (ffi.gc(pointer, lib.twin_objective_work_free), count, size)
+        _local.objective_work = held
+    return held[0]
+
+
+def margin_work(count: int, size: int) -> Any:
+    """This thread's scratch of ``twin_margin_work_size(count, size)`` doubles (margin.h)."""
+    need = int(lib.twin_margin_work_size(count, size))
+    held = getattr(_local, "margin_work", None)
+    if held is None or len(held[0]) < need:
+        buffer = np.empty(need)
+        held = (buffer, ffi.from_buffer("double[]", buffer))
+        _local.margin_work = held
+    return held[1]
+
+
+# --- the dynamic twin's closed loop (loop.h) ---------------------------------------------
+
+_loop_view: tuple[Any, Any, Any] = (None, None, None)
+
+
+def loop_size(n: int, knots: int, segments: int) -> int:
+    """Doubles of a closed loop's ``params`` buffer (``twin_loop_size``)."""
+    return int(lib.twin_loop_size(n, knots, segments))
+
+
+def _loop(params: np.ndarray) -> Any:
+    """The ``twin_loop`` view of a params buffer (the last one's kept: a roll reuses it)."""
+    global _loop_view
+    held = _loop_view
+    if held[0] is params:
+        return held[1]
+    view = doubles(params, None, "params")
+    loop = ffi.new("twin_loop *")
+    if lib.twin_loop_view(view, params.size, loop) < 0:
+        raise ValueError("params: not a closed loop's buffer (loop.h)")
+    _loop_view = (params, loop, view)
+    return loop
+
+
+def loop_rhs(params: np.ndarray, t: float, y: np.ndarray, coupling: np.ndarray,
+             f: np.ndarray) -> None:
+    """dy/dt (4N) of the closed loop into f (``twin_loop_rhs``); y (4N), coupling (N) [N]."""
+    loop = _loop(params)
+    n = loop.n
+    lib.twin_loop_rhs(loop, t, doubles(y, 4 * n, "y"), doubles(coupling, n, "coupling"),
+                      writable(f, 4 * n, "f"))
+
+
+def loop_jacobian(params: np.ndarray, t: float, y: np.ndarray, coupling: np.ndarray,
+                  J: np.ndarray) -> None:
+    """d rhs / d y (4N x 4N) into J by grouped forward differences (``twin_loop_jacobian``)."""
+    loop = _loop(params)
+    n = loop.n
+    lib.twin_loop_jacobian(loop, t, doubles(y, 4 * n, "y"), doubles(coupling, n, "coupling"),
+                           writable(J, 16 * n * n, "J"))
+
+
+# --- the forward twin's pads (coulomb.h) -------------------------------------------------
+
+def return_map(gain: np.ndarray, tangents: np.ndarray, normals: np.ndarray, A: np.ndarray,
+               c: np.ndarray, f_b: np.ndarray, mu: float, sigma_c: np.ndarray,
+               sigma_r: np.ndarray, tol_m: float, max_iter: int, sigma: np.ndarray,
+               force: np.ndarray, slipping: np.ndarray, d_sigma: np.ndarray,
+               converged: np.ndarray) -> None:
+    """Coulomb's return map of M pads (``twin_return_map``; M from sigma_c (M, 2)): the pads'
+    law (gain (M, 3, 2), tangents (M, 3, 2), normals (M, 3), A (M, 2, 2), c (M, 2)), the forces
+    f_b (M, 3) at sigma_c, the last step's slip sigma_r (M, 2); writes sigma (M, 2), force
+    (M, 3), slipping (M, int32), d_sigma (M, 2, 3) and converged (M, int32)."""
+    M = sigma_c.size // 2
+    views = [doubles(gain, 6 * M, "gain"), doubles(tangents, 6 * M, "tangents"),
+             doubles(normals, 3 * M, "normals"), doubles(A, 4 * M, "A"), doubles(c, 2 * M, "c")]
+    law = ffi.new("twin_pad_law *", {"count": M, "gain": views[0], "tangents": views[1],
+                                     "normals": views[2], "A": views[3], "c": views[4]})
+    lib.twin_return_map(law, doubles(f_b, 3 * M, "f_b"), mu, doubles(sigma_c, 2 * M, "sigma_c"),
+                        doubles(sigma_r, 2 * M, "sigma_r"), tol_m, max_iter,
+                        writable(sigma, 2 * M, "sigma"), writable(force, 3 * M, "force"),
+                        ints(slipping, M, "slipping", out=True),
+                        writable(d_sigma, 6 * M, "d_sigma"),
+                        ints(converged, M, "converged", out=True))
