@@ -12,8 +12,9 @@ import twin
 from twin.arm import FixtureArms
 from twin.arm.capacity import capacity_rows, pressure_rows
 from twin.cli import main
+from twin.comparison import comparison_lines
 from twin.errors import CapacityExceeded, InfeasibleLoad
-from twin.objectives import comparison_lines, solve_objective
+from twin.objectives import solve_objective
 from twin.objectives.solve import CAPACITY_RESERVE, PEAK_RTOL
 from twin.pipeline import run
 from twin.report import outcome_dict

@@ -45,10 +45,10 @@ class _Steps:
 def run(args: argparse.Namespace) -> int:
     from .. import load_scenario
     from ..arm import statics_summary_lines, statics_table_columns
+    from ..comparison import comparison_lines
     from ..forward import hold
     from ..forward.report import hold_lines
     from ..io import write_json
-    from ..objectives import comparison_lines
     from ..pipeline import run as run_pipeline
     from ..record import record_solve
     from ..report import clamp_table, outcome_dict, summary_lines

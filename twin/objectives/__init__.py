@@ -22,10 +22,10 @@ Used by :mod:`twin.pipeline`:
 - :func:`disturbance_margin` ``(outcome)``: the largest extra wrench along the 12 signed axes
   and the worst direction, the limiting clamp, the safety factor (:class:`Margin`).
 
-:func:`comparison_lines` gives ``twin demo``'s table of the paper example under each objective.
+:func:`twin.comparison.comparison_lines` (above the pipeline) gives ``twin demo``'s table of
+the paper example under each objective.
 """
 
-from .compare import comparison_lines, comparison_rows
 from .margin import AXES, DirectionMargin, Margin, disturbance_margin
 from .report import CapacityReport, CapacityShortfall
 from .solve import (
@@ -48,8 +48,6 @@ __all__ = [
     "LeastPressure",
     "Margin",
     "capacity_report",
-    "comparison_lines",
-    "comparison_rows",
     "disturbance_margin",
     "least_supply_pressure",
     "min_pressure_step",

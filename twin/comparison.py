@@ -2,7 +2,9 @@
 
 Each row runs the pipeline (optimizer, full arm statics) under one objective at the
 scenario's supply; when ``paper-limited`` cannot hold the load there (it exits 3), a second
-``paper-limited`` row shows it at the least supply rounded up to a whole bar.
+``paper-limited`` row shows it at the least supply rounded up to a whole bar. This report
+runs :func:`twin.pipeline.run`, so it sits above the pipeline (and above
+:mod:`twin.objectives`, which the pipeline calls).
 """
 
 from __future__ import annotations
@@ -11,9 +13,11 @@ import math
 
 import numpy as np
 
-from ..report import format_table
-from ..units import force_scale
-from .report import BAR
+from .arm import FixtureArms
+from .objectives.report import BAR
+from .pipeline import run
+from .report import format_table
+from .units import force_scale
 
 OBJECTIVES = ("paper", "paper-limited", "min-pressure")
 
@@ -43,9 +47,6 @@ def comparison_rows(scenario) -> list[dict]:
     An infeasible ``paper-limited`` row carries ``min_supply_pressure_Pa`` and is followed by a
     ``paper-limited`` row at that pressure rounded up to a whole bar.
     """
-    from ..arm import FixtureArms
-    from ..pipeline import run
-
     arms = FixtureArms.from_scenario(scenario)
     rows = []
     for kind in OBJECTIVES:
