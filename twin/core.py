@@ -43,24 +43,38 @@ STATUS = {
 
 
 _F64, _INT = np.dtype(np.float64), np.dtype(np.intc)
+_DOUBLES, _CINTS = ffi.typeof("double[]"), ffi.typeof("int[]")
+_from_buffer = ffi.from_buffer  # (ctype, array, require_writable), positional: the fast call
 
 
-def _view(ctype: str, a: Any, dtype: np.dtype, count: int | None, name: str, out: bool) -> Any:
-    """``ffi.from_buffer(ctype, a)`` after the checks the core cannot make itself."""
-    fast = a.__class__ is np.ndarray and a.dtype is dtype  # the common case, checked first
-    if not fast and not (isinstance(a, np.ndarray) and a.dtype == dtype):
+def _refuse(a: Any, dtype: np.dtype, count: int | None, name: str, out: bool) -> ValueError:
+    """Why ``a`` cannot be handed to the core as ``count`` values of ``dtype``."""
+    if not (isinstance(a, np.ndarray) and a.dtype == dtype):
         got = (f"{a.dtype} array of shape {a.shape}" if isinstance(a, np.ndarray)
                else type(a).__name__)
-        raise ValueError(f"{name}: expected a C-contiguous {dtype.name} array, got {got}")
-    try:
-        view = ffi.from_buffer(ctype, a, require_writable=out)
-    except ValueError as exc:  # not C-contiguous, or read-only where the core writes
-        why = ("the core writes this array, and it is read-only" if "read-only" in str(exc)
-               else f"expected a C-contiguous {dtype.name} array, got strides {a.strides}")
-        raise ValueError(f"{name}: {why}") from None
-    if count is not None and len(view) != count:
-        raise ValueError(f"{name}: expected {count} values, got {len(view)}")
-    return view
+        return ValueError(f"{name}: expected a C-contiguous {dtype.name} array, got {got}")
+    if not a.flags.c_contiguous:
+        return ValueError(f"{name}: expected a C-contiguous {dtype.name} array, got strides "
+                          f"{a.strides}")
+    if out and not a.flags.writeable:
+        return ValueError(f"{name}: the core writes this array, and it is read-only")
+    return ValueError(f"{name}: expected {count} values, got {a.size}")
+
+
+def _view(ctype: Any, a: Any, dtype: np.dtype, count: int | None, name: str, out: bool) -> Any:
+    """``ffi.from_buffer`` onto an array of the right dtype, contiguity, size (and for ``out``
+    writability), else the ValueError that names the argument. The checks cost a few
+    hundred nanoseconds: the core itself cannot tell a short or strided buffer."""
+    if a.__class__ is np.ndarray and a.dtype is dtype:  # the common case: numpy's own dtype
+        try:
+            view = _from_buffer(ctype, a, out)
+        except ValueError:  # strided, or read-only where the core writes
+            raise _refuse(a, dtype, count, name, out) from None
+        if count is None or len(view) == count:
+            return view
+    elif isinstance(a, np.ndarray) and a.dtype == dtype and a.flags.c_contiguous:
+        return _view(ctype, np.asarray(a, dtype=dtype), dtype, count, name, out)
+    raise _refuse(a, dtype, count, name, out)
 
 
 def doubles(a: Any, count: int | None = None, name: str = "array") -> Any:
@@ -74,17 +88,17 @@ def doubles(a: Any, count: int | None = None, name: str = "array") -> Any:
     Raises:
         ValueError: not a C-contiguous float64 array, or not ``count`` values.
     """
-    return _view("double[]", a, _F64, count, name, False)
+    return _view(_DOUBLES, a, _F64, count, name, False)
 
 
 def writable(a: Any, count: int | None = None, name: str = "array") -> Any:
     """:func:`doubles` for an array the core writes (a read-only one is refused)."""
-    return _view("double[]", a, _F64, count, name, True)
+    return _view(_DOUBLES, a, _F64, count, name, True)
 
 
 def ints(a: Any, count: int | None = None, name: str = "array", *, out: bool = False) -> Any:
     """An ``int *`` onto a C-contiguous int32 (C int) numpy array; ``out``: the core writes it."""
-    return _view("int[]", a, _INT, count, name, out)
+    return _view(_CINTS, a, _INT, count, name, out)
 
 
 def array(field: Any) -> np.ndarray:
@@ -187,7 +201,7 @@ def margin_work(count: int, size: int) -> Any:
 
 # --- the dynamic twin's closed loop (loop.h) ---------------------------------------------
 
-_loop_view: tuple[Any, Any, Any] = (None, None, None)
+_loop_view: tuple[Any, Any, Any, int] = (None, None, None, 0)
 
 
 def loop_size(n: int, knots: int, segments: int) -> int:
@@ -195,36 +209,36 @@ def loop_size(n: int, knots: int, segments: int) -> int:
     return int(lib.twin_loop_size(n, knots, segments))
 
 
-def _loop(params: np.ndarray) -> Any:
-    """The ``twin_loop`` view of a params buffer (the last one's kept: a roll reuses it)."""
+def _loop(params: np.ndarray) -> tuple[Any, Any, Any, int]:
+    """(params, its ``twin_loop`` view, the buffer view, N); the last one's kept (a roll calls
+    with one params buffer thousands of times, and it holds the buffer alive)."""
     global _loop_view
     held = _loop_view
-    if held[0] is params:
-        return held[1]
-    view = doubles(params, None, "params")
-    loop = ffi.new("twin_loop *")
-    if lib.twin_loop_view(view, params.size, loop) < 0:
-        raise ValueError("params: not a closed loop's buffer (loop.h)")
-    _loop_view = (params, loop, view)
-    return loop
+    if held[0] is not params:
+        view = doubles(params, None, "params")
+        loop = ffi.new("twin_loop *")
+        if lib.twin_loop_view(view, params.size, loop) < 0:
+            raise ValueError("params: not a closed loop's buffer (loop.h)")
+        held = _loop_view = (params, loop, view, int(loop.n))
+    return held
 
 
 def loop_rhs(params: np.ndarray, t: float, y: np.ndarray, coupling: np.ndarray,
              f: np.ndarray) -> None:
     """dy/dt (4N) of the closed loop into f (``twin_loop_rhs``); y (4N), coupling (N) [N]."""
-    loop = _loop(params)
-    n = loop.n
-    lib.twin_loop_rhs(loop, t, doubles(y, 4 * n, "y"), doubles(coupling, n, "coupling"),
-                      writable(f, 4 * n, "f"))
+    _, loop, _, n = _loop(params)
+    lib.twin_loop_rhs(loop, t, _view(_DOUBLES, y, _F64, 4 * n, "y", False),
+                      _view(_DOUBLES, coupling, _F64, n, "coupling", False),
+                      _view(_DOUBLES, f, _F64, 4 * n, "f", True))
 
 
 def loop_jacobian(params: np.ndarray, t: float, y: np.ndarray, coupling: np.ndarray,
                   J: np.ndarray) -> None:
     """d rhs / d y (4N x 4N) into J by grouped forward differences (``twin_loop_jacobian``)."""
-    loop = _loop(params)
-    n = loop.n
-    lib.twin_loop_jacobian(loop, t, doubles(y, 4 * n, "y"), doubles(coupling, n, "coupling"),
-                           writable(J, 16 * n * n, "J"))
+    _, loop, _, n = _loop(params)
+    lib.twin_loop_jacobian(loop, t, _view(_DOUBLES, y, _F64, 4 * n, "y", False),
+                           _view(_DOUBLES, coupling, _F64, n, "coupling", False),
+                           _view(_DOUBLES, J, _F64, 16 * n * n, "J", True))
 
 
 # --- the forward twin's pads (coulomb.h) -------------------------------------------------
@@ -239,13 +253,28 @@ def return_map(gain: np.ndarray, tangents: np.ndarray, normals: np.ndarray, A: n
     f_b (M, 3) at sigma_c, the last step's slip sigma_r (M, 2); writes sigma (M, 2), force
     (M, 3), slipping (M, int32), d_sigma (M, 2, 3) and converged (M, int32)."""
     M = sigma_c.size // 2
-    views = [doubles(gain, 6 * M, "gain"), doubles(tangents, 6 * M, "tangents"),
-             doubles(normals, 3 * M, "normals"), doubles(A, 4 * M, "A"), doubles(c, 2 * M, "c")]
-    law = ffi.new("twin_pad_law *", {"count": M, "gain": views[0], "tangents": views[1],
-                                     "normals": views[2], "A": views[3], "c": views[4]})
+    law = _pad_law(M, gain, tangents, normals, A, c)
     lib.twin_return_map(law, doubles(f_b, 3 * M, "f_b"), mu, doubles(sigma_c, 2 * M, "sigma_c"),
                         doubles(sigma_r, 2 * M, "sigma_r"), tol_m, max_iter,
                         writable(sigma, 2 * M, "sigma"), writable(force, 3 * M, "force"),
                         ints(slipping, M, "slipping", out=True),
                         writable(d_sigma, 6 * M, "d_sigma"),
                         ints(converged, M, "converged", out=True))
+
+
+_pad_laws: tuple[Any, ...] = ()
+
+
+def _pad_law(M: int, *arrays: np.ndarray) -> Any:
+    """The ``twin_pad_law`` of M pads over (gain, tangents, normals, A, c); the last one's kept
+    (a forward solve maps with one law many times), with the arrays it points into."""
+    global _pad_laws
+    held = _pad_laws
+    if len(held) == 8 and held[0] == M and all(a is b for a, b in zip(held[1:6], arrays)):
+        return held[6]
+    names = ("gain", "tangents", "normals", "A", "c")
+    sizes = (6 * M, 6 * M, 3 * M, 4 * M, 2 * M)
+    views = [doubles(a, n, name) for a, n, name in zip(arrays, sizes, names)]
+    law = ffi.new("twin_pad_law *", {"count": M, **dict(zip(names, views))})
+    _pad_laws = (M, *arrays, law, views)
+    return law

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -23,7 +24,14 @@ from .errors import InfeasibleLoad, ScenarioError
 from .frames import roll_gravity
 from .problem import ForceProblem
 from .scenario import Scenario
-from .solvers import ForceResult, result_from_forces, solve
+from .solvers import ForceResult, Iterate, result_from_forces, solve
+
+if TYPE_CHECKING:  # the arms (Pinocchio) and the objectives load only when a chain needs them
+    from .arm import FixtureArms, FixtureStatics
+    from .objectives import CapacityReport, Margin
+
+Load = tuple[Any, Any]
+"""One load case: (wrench w (6,) [N, N m], gravity (3,) [m/s^2] or None)."""
 
 
 @dataclass(frozen=True)
@@ -36,7 +44,8 @@ class Outcome:
         result: The force targets, or None when the load cannot be held.
         infeasible: Why the load cannot be held, or None.
         arms: The arm model, or None when the arms were not run.
-        statics: The arms' equilibrium for ``result.forces_N`` (pressures, poses), or None.
+        statics: The arms' equilibrium for ``result.forces_N`` (pressures, poses,
+            :class:`~twin.arm.FixtureStatics`), or None.
         gravity_mps2: Gravity the arms felt, object frame, (3,) [m/s^2], or None.
         capacity: What the arms can deliver for this load (:mod:`twin.objectives`: each
             clamp's pressure against the supply, the least supply pressure that holds the
@@ -50,11 +59,11 @@ class Outcome:
     problem: ForceProblem
     result: ForceResult | None = None
     infeasible: InfeasibleLoad | None = None
-    arms: object | None = None
-    statics: object | None = None
+    arms: FixtureArms | None = None
+    statics: FixtureStatics | None = None
     gravity_mps2: np.ndarray | None = None
-    capacity: object | None = None
-    margin: object | None = None
+    capacity: CapacityReport | None = None
+    margin: Margin | None = None
     objective_kind: str = "paper"
 
     @property
@@ -63,7 +72,7 @@ class Outcome:
         return self.result is not None
 
 
-def arm_model(scenario: Scenario, arms=True):
+def arm_model(scenario: Scenario, arms: FixtureArms | bool | None = True) -> FixtureArms | None:
     """The scenario's arms: ``True`` builds them, ``False``/None skips them, a model is reused.
 
     Raises:
@@ -73,23 +82,23 @@ def arm_model(scenario: Scenario, arms=True):
         from .arm import FixtureArms
 
         return FixtureArms.from_scenario(scenario)
-    return arms or None
+    return arms or None  # False and None both mean no arms
 
 
 def run(
     scenario: Scenario,
     *,
     method: str = "newton",
-    init=None,
+    init: Any = None,
     objective: str | None = None,
     capacity: bool = False,
     margin: bool = False,
-    wrench_N=None,
-    gravity_mps2=None,
-    arms=True,
+    wrench_N: Any = None,
+    gravity_mps2: Any = None,
+    arms: FixtureArms | bool | None = True,
     tol: float | None = None,
     max_iter: int | None = None,
-    callback: Callable | None = None,
+    callback: Callable[[Iterate], None] | None = None,
 ) -> Outcome:
     """Solve one load case and run the arm statics on its force targets.
 
@@ -127,14 +136,14 @@ def run(
 
 def evaluate(
     scenario: Scenario,
-    forces_N,
+    forces_N: Any,
     *,
-    wrench_N,
-    gravity_mps2=None,
+    wrench_N: Any,
+    gravity_mps2: Any = None,
     method: str = "given",
     message: str = "forces given",
     iterations: int = 0,
-    arms=True,
+    arms: FixtureArms | bool | None = True,
 ) -> Outcome:
     """The chain for clamp forces computed elsewhere: phi and KKT evaluated, arm statics run.
 
@@ -151,7 +160,8 @@ def evaluate(
     return _finish(scenario, problem, result, model, _gravity(model, gravity_mps2), False, False)
 
 
-def run_many(scenario: Scenario, loads: Iterable, *, arms=True, **options) -> list[Outcome]:
+def run_many(scenario: Scenario, loads: Iterable[Load], *,
+             arms: FixtureArms | bool | None = True, **options: Any) -> list[Outcome]:
     """:func:`run` over loads ``(wrench_N, gravity_mps2)`` on one fixture, the arms built once."""
     model = arm_model(scenario, arms)
     return [
@@ -160,7 +170,7 @@ def run_many(scenario: Scenario, loads: Iterable, *, arms=True, **options) -> li
     ]
 
 
-def rolling_loads(scenario: Scenario, angles_deg) -> list[tuple[np.ndarray, np.ndarray]]:
+def rolling_loads(scenario: Scenario, angles_deg: Any) -> list[tuple[np.ndarray, np.ndarray]]:
     r"""(w, g) per roll angle: the ring turns the part by theta about X0.
 
     Gravity, fixed in the world and the scenario's g0 at theta = 0, reads
@@ -179,13 +189,14 @@ def rolling_loads(scenario: Scenario, angles_deg) -> list[tuple[np.ndarray, np.n
     ]
 
 
-def _gravity(model, gravity_mps2) -> np.ndarray | None:
+def _gravity(model: FixtureArms | None, gravity_mps2: Any) -> np.ndarray | None:
     if gravity_mps2 is not None:
         return np.asarray(gravity_mps2, dtype=float)
     return None if model is None else np.asarray(model.default_gravity_mps2, dtype=float)
 
 
-def _hardware_aware(problem, kind, model, gravity, method, init) -> ForceResult:
+def _hardware_aware(problem: ForceProblem, kind: str, model: FixtureArms | None,
+                    gravity: np.ndarray | None, method: str, init: Any) -> ForceResult:
     if model is None:
         raise ScenarioError("objective.kind", f"{kind!r} needs the arm model (arms=False given)")
     if method != "newton":
@@ -196,7 +207,9 @@ def _hardware_aware(problem, kind, model, gravity, method, init) -> ForceResult:
     return solve_objective(problem, kind, model, gravity_mps2=gravity, init=init)
 
 
-def _finish(scenario, problem, result, model, gravity, capacity: bool, margin: bool) -> Outcome:
+def _finish(scenario: Scenario, problem: ForceProblem, result: ForceResult,
+            model: FixtureArms | None, gravity: np.ndarray | None, capacity: bool,
+            margin: bool) -> Outcome:
     statics = None if model is None else model.statics(result.forces_N, gravity_mps2=gravity)
     outcome = Outcome(scenario, problem, result, None, model, statics, gravity,
                       objective_kind=result.objective_kind)

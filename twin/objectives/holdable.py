@@ -19,6 +19,7 @@ Units: x, w, d in the objective's force unit (``problem.force_unit``; moments in
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -59,26 +60,19 @@ class Ray:
     @property
     def solved(self) -> np.ndarray:
         """True where the core reached its tolerance, (B,)."""
-        return self.status == 0
+        solved: np.ndarray = self.status == 0
+        return solved
 
     @classmethod
-    def from_infos(cls, infos, x: np.ndarray) -> Ray:
+    def from_infos(cls, infos: Any, x: np.ndarray) -> Ray:
         """The rays of B ``twin_margin_info`` structs (fields read by name) and their x."""
-        cases = [infos[b] for b in range(len(x))]
-
-        def field(name, dtype=float):
-            return np.array([getattr(c, name) for c in cases], dtype=dtype)
-
-        return cls(
-            value=field("value"), x=x, status=field("status", int),
-            limiting=field("limiting", int),
-            direction=np.array([core.array(c.direction) for c in cases]).reshape(-1, 6),
-            normal=np.array([core.array(c.normal) for c in cases]).reshape(-1, 6),
-            gap=field("gap"), iterations=field("iterations", int), rounds=field("rounds", int),
-        )
+        info = core.records(infos, "twin_margin_info")[:len(x)]
+        return cls(value=info["value"], x=x, status=info["status"], limiting=info["limiting"],
+                   direction=info["direction"], normal=info["normal"], gap=info["gap"],
+                   iterations=info["iterations"], rounds=info["rounds"])
 
 
-def margin_options(tol: float = 1e-10) -> object:
+def margin_options(tol: float = 1e-10) -> Any:
     """``twin_margin_options`` with the core's defaults and ``tol``."""
     options = ffi.new("twin_margin_options *")
     lib.twin_margin_default_options(options)
@@ -86,7 +80,7 @@ def margin_options(tol: float = 1e-10) -> object:
     return options
 
 
-def _doubles(a) -> np.ndarray:
+def _doubles(a: Any) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.float64)
 
 
@@ -105,7 +99,7 @@ class HoldableSet:
     lo: np.ndarray
     hi: np.ndarray
 
-    def _capacity(self) -> tuple:
+    def _capacity(self) -> tuple[Any, list[Any]]:
         """The core's ``twin_capacity`` and the views it points into (keep them alive)."""
         count, size = self.problem.count, self.problem.size
         views = [core.doubles(_doubles(self.a), count * size, "a"),
@@ -113,7 +107,7 @@ class HoldableSet:
                  core.doubles(_doubles(self.hi), count, "hi")]
         return ffi.new("twin_capacity *", dict(zip(("a", "lo", "hi"), views))), views
 
-    def support(self, U) -> tuple[np.ndarray, np.ndarray]:
+    def support(self, U: Any) -> tuple[np.ndarray, np.ndarray]:
         """sigma_H of each row of U (B, 6) and a maximiser, ((B,), (B, N, k + 1))."""
         U = _doubles(U).reshape(-1, 6)
         count, size = self.problem.count, self.problem.size
@@ -125,7 +119,7 @@ class HoldableSet:
             sigma[b] = lib.twin_capacity_support(fx, capacity, pu + 6 * b, px + count * size * b)
         return sigma, X
 
-    def ray(self, w, D, tol: float = 1e-10) -> Ray:
+    def ray(self, w: Any, D: Any, tol: float = 1e-10) -> Ray:
         """s*(d) at the load w (6,) for each row d of D (B, 6)."""
         D = _doubles(D).reshape(-1, 6)
         count, size = self.problem.count, self.problem.size
@@ -139,7 +133,7 @@ class HoldableSet:
                                 infos + b, work)
         return Ray.from_infos(infos, X)
 
-    def worst(self, w, weight, tol: float = 1e-10, start=None) -> Ray:
+    def worst(self, w: Any, weight: Any, tol: float = 1e-10, start: Any = None) -> Ray:
         """The distance from w (6,) to the boundary of H, |W d| = 1 with W = diag(weight).
 
         ``start``: a direction d (6,) to run the ray-normal iteration from alone (e.g. the

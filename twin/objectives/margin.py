@@ -19,7 +19,9 @@ statics at those forces put the limiting clamp at its capacity.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -29,6 +31,11 @@ from ..core import ffi, lib
 from .holdable import HoldableSet, Ray, margin_options
 from .pose import Settled, settle_many
 from .solve import hardware
+
+if TYPE_CHECKING:
+    from ..arm.capacity import CylinderMap
+    from ..pipeline import Outcome
+    from ..problem import ForceProblem
 
 AXES: tuple[tuple[str, int, float], ...] = tuple(
     (f"{sign}{axis}0 {kind}", 3 * k + j, 1.0 if sign == "+" else -1.0)
@@ -62,10 +69,10 @@ class DirectionMargin:
     limiting_clamp: str | None
     wrench_N: np.ndarray
     forces_N: np.ndarray | None = None
-    slabs: tuple | None = None
+    slabs: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
     settle_error_Pa: float = 0.0
 
-    def json(self) -> dict:
+    def json(self) -> dict[str, Any]:
         return {
             "direction": self.direction,
             "value": self.value,
@@ -97,7 +104,7 @@ class Margin:
     safety_factor: float
     force_unit: str = "kN"
 
-    def json_fields(self) -> tuple[dict, None]:
+    def json_fields(self) -> tuple[dict[str, Any], None]:
         """``{"margin": {...}}`` for the JSON report (SI units); nothing per clamp."""
         return {
             "margin": {
@@ -125,10 +132,12 @@ class Margin:
                            f"{self.safety_factor:.4f} x the load (safety factor < 1)")]
         lines = [head]
         for a in self.axes:
-            text = (f"{a.value / s:10.3f} {unit}" if a.unit == "N"
-                    else f"{a.value / s:10.3f} {unit} m")
+            value = a.value or 0.0  # every axis has a value when the load is held
+            text = (f"{value / s:10.3f} {unit}" if a.unit == "N"
+                    else f"{value / s:10.3f} {unit} m")
             lines.append(f"  {a.direction:<11} {text}   limited by {a.limiting_clamp}")
         worst = self.worst
+        assert worst is not None and worst.value is not None  # held: the worst was solved
         lines.append(
             f"  worst direction: {worst.value / s:.3f} {unit} (moments as force at R = "
             f"{self.radius_m:g} m) along {worst.direction}; limited by {worst.limiting_clamp}")
@@ -138,7 +147,7 @@ class Margin:
 
 def _words(unit_direction: np.ndarray) -> str:
     """A weighted unit wrench direction in words: ``0.394 X0 - 0.629 Z0 force, ...``."""
-    def part(v, kind):
+    def part(v: np.ndarray, kind: str) -> str:
         terms = [(c, axis) for c, axis in zip(v, "XYZ") if abs(c) >= 5e-4]
         if not terms:
             return f"0 {kind}"
@@ -149,7 +158,7 @@ def _words(unit_direction: np.ndarray) -> str:
     return f"{part(unit_direction[:3], 'force')}, {part(unit_direction[3:], 'moment/R')}"
 
 
-def disturbance_margin(outcome, tol: float = 1e-10) -> Margin:
+def disturbance_margin(outcome: Outcome, tol: float = 1e-10) -> Margin:
     """The margin of a feasible outcome with arms (its forces give the first arm poses).
 
     Args:
@@ -157,6 +166,8 @@ def disturbance_margin(outcome, tol: float = 1e-10) -> Margin:
         tol: The core's relative tolerance on each margin.
     """
     problem, arms, w = outcome.problem, outcome.arms, outcome.problem.wrench
+    if arms is None or outcome.result is None:
+        raise ValueError("the disturbance margin needs a feasible outcome with the arms")
     radius = float(outcome.scenario.part.radius_m)
     weight = np.array([1.0, 1.0, 1.0, 1.0 / radius, 1.0 / radius, 1.0 / radius])
     supply = float(arms.arrays.supply_Pa.max())
@@ -164,7 +175,7 @@ def disturbance_margin(outcome, tol: float = 1e-10) -> Margin:
     if np.linalg.norm(w) > 0:
         directions.append(w)
 
-    def ray_along(d):
+    def ray_along(d: np.ndarray) -> Callable[[HoldableSet], Ray]:
         return lambda hold: hold.ray(w, d, tol)
 
     settled = _settle(outcome, [ray_along(d) for d in directions], supply)
@@ -174,7 +185,8 @@ def disturbance_margin(outcome, tol: float = 1e-10) -> Margin:
     else:
         factor = np.inf
     held = factor > 1.0
-    axes, worst = [], None
+    axes: list[DirectionMargin] = []
+    worst = None
     for (name, j, _), d, one in zip(AXES, directions, settled):
         unit = "N" if j < 3 else "N m"
         axes.append(_margin(problem, name, unit, d, one) if held
@@ -194,34 +206,39 @@ def _axis(j: int, sign: float) -> np.ndarray:
 
 @dataclass(frozen=True)
 class _Answer:
-    ray: object
+    ray: Ray
     x: np.ndarray
     hold: HoldableSet
 
 
-def _settle(outcome, runs, supply_Pa: float):
+def _settle(outcome: Outcome, runs: Sequence[Callable[[HoldableSet], Ray]],
+            supply_Pa: float) -> list[Settled[_Answer]]:
     """settle_many() of margins: run(holdable set) -> Ray; an answer's x is its hit point."""
-    problem = outcome.problem
+    problem, arms, result = outcome.problem, outcome.arms, outcome.result
+    assert arms is not None and result is not None  # disturbance_margin checked
 
-    def solver(run):
-        def solve(cmap):
+    def solver(run: Callable[[HoldableSet], Ray]) -> Callable[[CylinderMap], _Answer]:
+        def solve(cmap: CylinderMap) -> _Answer:
             hold = HoldableSet(problem, *capacity_slabs(problem, cmap))
             ray = run(hold)
             return _Answer(ray, ray.x[0], hold)
 
         return solve
 
-    return settle_many(outcome.arms, problem, outcome.gravity_mps2, [solver(r) for r in runs],
-                       outcome.result.x, reference_Pa=supply_Pa)
+    return settle_many(arms, problem, outcome.gravity_mps2, [solver(r) for r in runs],
+                       result.x, reference_Pa=supply_Pa)
 
 
-def worst_settled(outcome, weight, tol: float = 1e-10, start=None) -> Settled:
+def worst_settled(outcome: Outcome, weight: Any, tol: float = 1e-10,
+                  start: Any = None) -> Settled[_Answer]:
     """The worst-direction margin settled at the pose of its own limiting forces, in one call
     of the compiled core (``twin_margin_settled``, twin/native/objectives.c, as the native FMU
     computes it): rounds of the ray-normal search (the first from ``start``, default the
     candidate search; the next from the previous round's direction) with the capacity re-taken
     at the pose of the forces where the ray leaves H, from the outcome's forces' pose."""
-    problem, arms = outcome.problem, outcome.arms
+    problem, arms, result = outcome.problem, outcome.arms, outcome.result
+    if arms is None or result is None:
+        raise ValueError("the worst-direction margin needs a feasible outcome with the arms")
     gravity = np.ascontiguousarray(outcome.gravity_mps2, dtype=float)
     count, size = problem.count, problem.size
     x, q_map, q = np.empty((count, size)), np.empty((count, 4)), np.empty((count, 4))
@@ -229,7 +246,7 @@ def worst_settled(outcome, weight, tol: float = 1e-10, start=None) -> Settled:
     out = ffi.new("twin_settled *", dict(zip(("x", "q_map", "q"), views)))
     info = ffi.new("twin_margin_info[]", 1)
     hw, keep = hardware(problem, arms, gravity)
-    forces = np.ascontiguousarray(outcome.result.x, dtype=float)
+    forces = np.ascontiguousarray(result.x, dtype=float)
     lib.twin_margin_settled(
         core.fixture(problem), hw, core.doubles(np.ascontiguousarray(problem.wrench), 6, "w"),
         core.doubles(np.ascontiguousarray(weight, dtype=float), 6, "weight"),
@@ -245,7 +262,8 @@ def worst_settled(outcome, weight, tol: float = 1e-10, start=None) -> Settled:
                    bool(out.settled))
 
 
-def _margin(problem, name: str, unit: str, direction, settled) -> DirectionMargin:
+def _margin(problem: ForceProblem, name: str, unit: str, direction: Any,
+            settled: Settled[_Answer]) -> DirectionMargin:
     ray, hold = settled.answer.ray, settled.answer.hold
     ok = bool(ray.status[0] in (0, 1))
     value = float(ray.value[0]) * problem.scale if ok else None

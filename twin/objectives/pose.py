@@ -18,10 +18,25 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Generic, Protocol, TypeVar
 
 import numpy as np
 
 from ..arm.capacity import CylinderMap, cylinder_map, cylinder_maps, equilibrium_pose
+
+if TYPE_CHECKING:
+    from ..arm import FixtureArms
+    from ..problem import ForceProblem
+
+
+class Answer(Protocol):
+    """What a solve hands back to the pose rounds: its forces x, (N, k + 1) [objective unit]."""
+
+    @property
+    def x(self) -> np.ndarray: ...
+
+
+AnswerT = TypeVar("AnswerT", bound=Answer)
 
 PRESSURE_RTOL = 1e-6
 """Largest |p_map - p_statics| of a settled answer, relative to the reference pressure."""
@@ -30,7 +45,7 @@ MAX_ROUNDS = 12
 
 
 @dataclass(frozen=True)
-class Settled:
+class Settled(Generic[AnswerT]):
     """An answer solved with the capacity taken at its own pose.
 
     Attributes:
@@ -42,7 +57,7 @@ class Settled:
         converged: error_Pa within the tolerance and every pose found.
     """
 
-    answer: object
+    answer: AnswerT
     cmap: CylinderMap
     q: np.ndarray
     error_Pa: float
@@ -50,8 +65,9 @@ class Settled:
     converged: bool
 
 
-def settle(arms, problem, gravity_mps2, solve: Callable[[CylinderMap], object],
-           x_start: np.ndarray, **options) -> Settled:
+def settle(arms: FixtureArms, problem: ForceProblem, gravity_mps2: Any,
+           solve: Callable[[CylinderMap], AnswerT], x_start: np.ndarray,
+           **options: Any) -> Settled[AnswerT]:
     """Solve with the capacity re-taken at each answer's pose until it no longer moves.
 
     Args:
@@ -67,23 +83,23 @@ def settle(arms, problem, gravity_mps2, solve: Callable[[CylinderMap], object],
 
 
 def settle_many(
-    arms,
-    problem,
-    gravity_mps2,
-    solves: Sequence[Callable[[CylinderMap], object]],
+    arms: FixtureArms,
+    problem: ForceProblem,
+    gravity_mps2: Any,
+    solves: Sequence[Callable[[CylinderMap], AnswerT]],
     x_start: np.ndarray,
     *,
     reference_Pa: float,
     rtol: float = PRESSURE_RTOL,
     max_rounds: int = MAX_ROUNDS,
-) -> list[Settled]:
+) -> list[Settled[AnswerT]]:
     """:func:`settle` for several problems on one fixture from one start, the poses of a round
     solved together (one vectorised equilibrium for every unsettled answer)."""
     arrays = arms.arrays
     q_start, _ = equilibrium_pose(arrays, problem.to_object_frame(x_start), gravity_mps2)
     first = cylinder_map(arrays, q_start, gravity_mps2)
     cmaps, poses = [first] * len(solves), [q_start] * len(solves)
-    results: list[Settled | None] = [None] * len(solves)
+    results: list[Settled[AnswerT] | None] = [None] * len(solves)
     active = list(range(len(solves)))
     for rounds in range(1, max_rounds + 1):
         answers = {i: solves[i](cmaps[i]) for i in active}
@@ -105,4 +121,4 @@ def settle_many(
         active = still
         if not active:
             break
-    return results
+    return [r for r in results if r is not None]  # every one is set by max_rounds

@@ -10,8 +10,12 @@ per-clamp fields or None)`` and ``text_lines()``. No I/O here.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from ..arm.capacity import CylinderMap
 
 BAR = 1e5  # [Pa]
 
@@ -38,7 +42,7 @@ class CapacityReport:
     pressure_Pa: np.ndarray
     supply_each_Pa: np.ndarray
     min_supply_pressure_Pa: float
-    cmap: object | None = None
+    cmap: CylinderMap | None = None
     t: float | None = None
 
     @property
@@ -49,14 +53,15 @@ class CapacityReport:
     @property
     def capacity_use(self) -> np.ndarray:
         """Needed pressure over supply per clamp, (N,): above 1 the arm cannot deliver."""
-        return self.pressure_Pa / self.supply_each_Pa
+        use: np.ndarray = self.pressure_Pa / self.supply_each_Pa
+        return use
 
     @property
     def holds_at_supply(self) -> bool:
         """Some forces within the supply hold the load (the least supply is below it)."""
         return self.min_supply_pressure_Pa <= self.supply_pressure_Pa
 
-    def json_fields(self) -> tuple[dict, list[dict]]:
+    def json_fields(self) -> tuple[dict[str, Any], list[dict[str, Any]]]:
         top = {
             "supply_pressure_Pa": self.supply_pressure_Pa,
             "min_supply_pressure_Pa": float(self.min_supply_pressure_Pa),
@@ -97,14 +102,14 @@ class CapacityShortfall:
     supply_each_Pa: np.ndarray
     min_supply_pressure_Pa: float
     least_pressure_Pa: np.ndarray
-    remedies: dict
+    remedies: dict[str, list[str]]
     objective_kind: str = "paper-limited"
 
     @property
     def supply_pressure_Pa(self) -> float:
         return float(self.supply_each_Pa.max())
 
-    def json_fields(self) -> tuple[dict, None]:
+    def json_fields(self) -> tuple[dict[str, Any], None]:
         use = self.least_pressure_Pa / self.supply_each_Pa
         return {
             "objective_kind": self.objective_kind,

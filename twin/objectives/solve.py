@@ -31,19 +31,27 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .. import core
+from ..arm.capacity import Rows as CapacityRows
 from ..arm.capacity import arm_structs, cylinder_map
 from ..core import ffi, lib
 from ..errors import CapacityExceeded, InfeasibleLoad, ScenarioError, SolverError
 from ..initial import Start, initial_force
 from ..objective import is_interior, phi
+from ..problem import ForceProblem
 from ..scenario import OBJECTIVE_KINDS
+from ..solvers import native
 from ..solvers.result import ForceResult, History
 from .pose import PRESSURE_RTOL, Settled
 from .report import BAR, CapacityReport, CapacityShortfall, shortfall_message
+
+if TYPE_CHECKING:
+    from ..arm import FixtureArms
+    from ..pipeline import Outcome
 
 KINDS = ("paper-limited", "min-pressure")
 """The objectives solved here (``paper``, Eq. 14 alone, is :func:`twin.solve`'s)."""
@@ -66,17 +74,11 @@ tolerance, so that the full statics of its forces find every arm within its capa
 STATUS = {0: "ok", 1: "not-settled", 2: "failed", 3: "over-capacity", 4: "invalid"}
 """``twin_objective_status`` (twin/native/objectives.h) by name."""
 
-def _native():
-    from ..solvers import native
-
-    return native
+def _rows(rows: CapacityRows) -> native.Rows:
+    return native.Rows(rows.contact, rows.c, rows.d, rows.e)
 
 
-def _rows(rows):
-    return _native().Rows(rows.contact, rows.c, rows.d, rows.e)
-
-
-def hardware(problem, arms, gravity) -> tuple:
+def hardware(problem: ForceProblem, arms: FixtureArms, gravity: Any) -> tuple[Any, list[Any]]:
     """The core's ``twin_hardware`` (contact frames, the arms as ``twin_arm`` structs, the
     gravity they feel) and the arrays it points into (keep them alive while it is used)."""
     f, count = problem.frames, problem.count
@@ -106,8 +108,8 @@ class TieBroken:
     """
 
     t_star: float
-    peak: object
-    tie: object
+    peak: native.BarrierSolution
+    tie: native.BarrierSolution
 
     @property
     def x(self) -> np.ndarray:
@@ -126,10 +128,9 @@ class TieBroken:
         return self.peak.iterations + self.tie.iterations
 
 
-def min_pressure_step(problem, rows, x0) -> TieBroken:
+def min_pressure_step(problem: ForceProblem, rows: CapacityRows, x0: Any) -> TieBroken:
     """t* of fixed rows (the core's min_peak without its own tie-breaker), then Eq. 14 within
     t* (1 + eps_t) (limited, from the t-path's point): one pose round of ``min-pressure``."""
-    native = _native()
     core_rows = _rows(rows)
     peak = native.min_peak(problem, core_rows, x0, t_rtol=T_STAR_RTOL, tie_break=False)
     t_star = peak.t / (1.0 + 0.5 * T_STAR_RTOL)
@@ -171,13 +172,13 @@ class ChainAnswer:
 class _Answer:
     """A ``twin_settled`` and the arrays it writes: x (N, k + 1), q_map and q (N, 4)."""
 
-    def __init__(self, problem):
+    def __init__(self, problem: ForceProblem) -> None:
         self.x = np.empty((problem.count, problem.size))
         self.q_map, self.q = np.empty((problem.count, 4)), np.empty((problem.count, 4))
         self._views = [core.writable(a) for a in (self.x, self.q_map, self.q)]
         self.struct = ffi.new("twin_settled *", dict(zip(("x", "q_map", "q"), self._views)))
 
-    def settled(self, arms, gravity, with_t: bool) -> Settled:
+    def settled(self, arms: FixtureArms, gravity: Any, with_t: bool) -> Settled[ChainAnswer]:
         """The settled answer, its fields read by name."""
         s = self.struct
         answer = ChainAnswer(
@@ -189,7 +190,9 @@ class _Answer:
                        float(s.error_Pa), int(s.rounds), bool(s.settled))
 
 
-def _chain(problem, arms, gravity, kind: str, x0: np.ndarray, q_start=None):
+def _chain(problem: ForceProblem, arms: FixtureArms, gravity: Any, kind: str, x0: np.ndarray,
+           q_start: Any = None
+           ) -> tuple[str, Settled[ChainAnswer], Settled[ChainAnswer] | None]:
     """The core's chain (twin_solve_objective): (status name, least Settled, answer Settled)."""
     least = _Answer(problem)
     answer = _Answer(problem) if kind == "paper-limited" else None
@@ -223,7 +226,7 @@ class LeastPressure:
         min_supply_pressure_Pa: t* p_ref, the least supply pressure that holds the load [Pa].
     """
 
-    settled: Settled
+    settled: Settled[ChainAnswer]
     reference_Pa: float
     min_supply_pressure_Pa: float
 
@@ -232,12 +235,12 @@ class LeastPressure:
         return self.settled.answer.x
 
 
-def _gravity(arms, gravity_mps2) -> np.ndarray:
+def _gravity(arms: FixtureArms, gravity_mps2: Any) -> np.ndarray:
     return np.asarray(arms.default_gravity_mps2 if gravity_mps2 is None else gravity_mps2,
                       dtype=float)
 
 
-def _start(problem, init) -> tuple[np.ndarray, str]:
+def _start(problem: ForceProblem, init: Any) -> tuple[np.ndarray, str]:
     """A start strictly inside every cone: an initial-value algorithm's, or a warm start.
 
     A ForceResult (another load's answer, e.g. the last time step's) warm-starts Newton on
@@ -266,12 +269,15 @@ def _start(problem, init) -> tuple[np.ndarray, str]:
     return np.asarray(start.x, dtype=float), start.method
 
 
-def _least(settled: Settled, arms) -> LeastPressure:
+def _least(settled: Settled[ChainAnswer], arms: FixtureArms) -> LeastPressure:
     reference = float(arms.arrays.supply_Pa.max())
-    return LeastPressure(settled, reference, settled.answer.t_star * reference)
+    t_star = settled.answer.t_star
+    assert t_star is not None  # the least-pressure answer always carries t*
+    return LeastPressure(settled, reference, t_star * reference)
 
 
-def least_supply_pressure(problem, arms, gravity_mps2=None, x0=None) -> LeastPressure:
+def least_supply_pressure(problem: ForceProblem, arms: FixtureArms, gravity_mps2: Any = None,
+                          x0: Any = None) -> LeastPressure:
     """The ``min-pressure`` solution and the least supply pressure that holds the load.
 
     Args:
@@ -294,15 +300,17 @@ def least_supply_pressure(problem, arms, gravity_mps2=None, x0=None) -> LeastPre
     return _least(least, arms)
 
 
-def _capacity_report(problem, arms, gravity, kind, settled: Settled, least: float):
+def _capacity_report(problem: ForceProblem, arms: FixtureArms, gravity: Any, kind: str,
+                     settled: Settled[ChainAnswer], least: float) -> CapacityReport:
     forces = problem.to_object_frame(settled.answer.x)
     own = cylinder_map(arms.arrays, settled.q, gravity)
-    t = float(settled.answer.t) if kind == "min-pressure" else None
+    t = settled.answer.t if kind == "min-pressure" else None
     return CapacityReport(problem.names, kind, own.pressure_Pa(forces),
                           arms.arrays.supply_Pa.copy(), least, settled.cmap, t)
 
 
-def _shortfall(problem, arms, gravity, least: LeastPressure, rating_limited: bool):
+def _shortfall(problem: ForceProblem, arms: FixtureArms, gravity: Any, least: LeastPressure,
+               rating_limited: bool) -> CapacityExceeded:
     """CapacityExceeded with the remedies of the arm limits at the min-pressure forces."""
     statics = arms.statics(problem.to_object_frame(least.x), gravity_mps2=gravity)
     remedies = {
@@ -319,7 +327,8 @@ def _shortfall(problem, arms, gravity, least: LeastPressure, rating_limited: boo
         min_supply_pressure_Pa=least.min_supply_pressure_Pa, remedies=remedies, report=report)
 
 
-def solve_objective(problem, kind: str, arms, gravity_mps2=None, init=None) -> ForceResult:
+def solve_objective(problem: ForceProblem, kind: str, arms: FixtureArms, gravity_mps2: Any = None,
+                    init: Any = None) -> ForceResult:
     """Force targets under a hardware-aware objective (one :class:`ForceResult` for all kinds).
 
     Both kinds run in one call of the compiled core (twin/native/objectives.c): the least
@@ -359,6 +368,7 @@ def solve_objective(problem, kind: str, arms, gravity_mps2=None, init=None) -> F
         message = (f"min-pressure: least peak pressure {least.min_supply_pressure_Pa / BAR:.4f} "
                    f"bar; Eq. 14 among the forces within {100 * PEAK_RTOL:g} % of it")
     else:
+        assert limited is not None  # paper-limited always has its own answer
         if status == "over-capacity":
             raise _shortfall(problem, arms, gravity, least,
                              rating_limited=limited.answer.rating_limited)
@@ -388,21 +398,22 @@ def solve_objective(problem, kind: str, arms, gravity_mps2=None, init=None) -> F
     )
 
 
-def capacity_report(outcome) -> CapacityReport:
+def capacity_report(outcome: Outcome) -> CapacityReport:
     """The capacity of a feasible outcome's forces (its full statics) and the least supply.
 
     The least supply pressure comes from the result when its objective computed it, else from
     a ``min-pressure`` solve of the same load started from the outcome's own forces (so every
     objective reports it).
     """
-    result = outcome.result
+    result, arms, statics = outcome.result, outcome.arms, outcome.statics
+    if result is None or arms is None or statics is None:
+        raise ValueError("capacity_report needs a feasible outcome with the arms' statics")
     if isinstance(result.capacity, CapacityReport):
         least = result.capacity.min_supply_pressure_Pa
     else:
         x0 = result.x if is_interior(result.x, outcome.problem.mu) else None
-        least = least_supply_pressure(outcome.problem, outcome.arms, outcome.gravity_mps2,
+        least = least_supply_pressure(outcome.problem, arms, outcome.gravity_mps2,
                                       x0=x0).min_supply_pressure_Pa
-    statics = outcome.statics
     solved = result.capacity if isinstance(result.capacity, CapacityReport) else None
     return CapacityReport(outcome.problem.names, result.objective_kind, statics.pressure_Pa,
                           statics.supply_pressure_Pa, least,

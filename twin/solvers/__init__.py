@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -29,14 +30,18 @@ from .backend import STATUSES, Method, MethodOutcome
 from .newton import newton_method, newton_outcome
 from .result import ForceResult, History, Iterate
 
+if TYPE_CHECKING:
+    from ..scenario import Scenario
 
-def _flow(name: str):
+
+def _flow(name: str) -> Callable[..., MethodOutcome]:
     """The flow method ``name`` of :mod:`.flow`, imported on first use (it needs scipy.linalg)."""
 
-    def run(problem, x0, **options) -> MethodOutcome:
+    def run(problem: ForceProblem, x0: np.ndarray, **options: Any) -> MethodOutcome:
         from . import flow
 
-        return getattr(flow, name)(problem, x0, **options)
+        outcome: MethodOutcome = getattr(flow, name)(problem, x0, **options)
+        return outcome
 
     return run
 
@@ -55,7 +60,7 @@ METHODS: dict[str, Method] = {
 """Registered methods by name; :func:`solve` picks one with ``method=``."""
 
 
-def _kkt(problem: ForceProblem, x: np.ndarray):
+def _kkt(problem: ForceProblem, x: np.ndarray) -> tuple[float, np.ndarray]:
     g = gradient(x, problem.mu, problem.wp, problem.wi).ravel()
     Q = problem.range_basis
     g_floor = np.sqrt(problem.count) * problem.wp * problem.size * problem.mu  # |grad W_p tr(P)|
@@ -66,7 +71,7 @@ def _kkt(problem: ForceProblem, x: np.ndarray):
     return float(max(dual, primal)), nu
 
 
-def _start(problem: ForceProblem, init, method: str) -> tuple[np.ndarray, str]:
+def _start(problem: ForceProblem, init: Any, method: str) -> tuple[np.ndarray, str]:
     if init is None:
         init = default_start(problem)
     if isinstance(init, str):
@@ -92,9 +97,9 @@ def _start(problem: ForceProblem, init, method: str) -> tuple[np.ndarray, str]:
 
 
 def solve(
-    problem,
+    problem: ForceProblem | Scenario,
     method: str = "newton",
-    init=None,
+    init: Any = None,
     *,
     tol: float | None = None,
     max_iter: int | None = None,
@@ -146,7 +151,7 @@ def solve(
     history.append(x0, phi0, 0.0)
     last = {"x": x0}
 
-    def on_iterate(it, x, f, alpha):
+    def on_iterate(it: int, x: np.ndarray, f: float, alpha: float) -> None:
         history.append(x, f, alpha)
         last["x"] = x
         if callback is not None:
@@ -170,7 +175,7 @@ def solve(
     if method == "newton" and out.status != "converged" and init_name == "warm":
         # A warm start far from the new optimum: start over from the fixture's own start.
         return solve(problem, method, None, tol=tol, max_iter=max_iter, callback=callback)
-    if out.kkt_residual is None:
+    if out.kkt_residual is None or out.multipliers is None:
         kkt, nu = _kkt(problem, out.x)
     else:
         kkt, nu = out.kkt_residual, out.multipliers

@@ -30,6 +30,8 @@ decreases and every P_i stays positive definite.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from ..objective import gradient, phi
@@ -37,6 +39,8 @@ from ..problem import ForceProblem
 from . import native
 from .backend import MethodOutcome
 from .lmi import MAX_LITERAL_CONTACTS, PaperLMI
+
+OnIterate = Callable[[int, np.ndarray, float, float], None]
 
 
 class BlockFlow:
@@ -72,7 +76,8 @@ class BlockFlow:
     def direction(self, x: np.ndarray) -> np.ndarray:
         """d of the module doc, (N, k + 1) in y coordinates."""
         u = self.minv * self.gradient_y(x).ravel()
-        return -(u - self.K @ (self.C @ u)).reshape(x.shape)
+        d: np.ndarray = -(u - self.K @ (self.C @ u)).reshape(x.shape)
+        return d
 
 
 def _objective(problem: ForceProblem, x: np.ndarray) -> float:
@@ -80,7 +85,8 @@ def _objective(problem: ForceProblem, x: np.ndarray) -> float:
 
 
 def paper_flow(problem: ForceProblem, x0: np.ndarray, tol: float = 1e-3, max_iter: int = 20000,
-               step_size: float = 0.2, literal: bool | None = None, on_iterate=None):
+               step_size: float = 0.2, literal: bool | None = None,
+               on_iterate: OnIterate | None = None) -> MethodOutcome:
     """Eqs. 15 to 17 as written.
 
     Args:
@@ -171,7 +177,7 @@ def newton_gap(problem: ForceProblem, x: np.ndarray) -> float:
 
 
 def safe_flow(problem: ForceProblem, x0: np.ndarray, tol: float = 1e-9, max_iter: int = 100000,
-              check_every: int = 20, on_iterate=None):
+              check_every: int = 20, on_iterate: OnIterate | None = None) -> MethodOutcome:
     """The flow direction of Eq. 15 with a safeguarded Barzilai-Borwein step.
 
     The step length is Barzilai and Borwein's s^T M s / s^T M (d_k - d_{k+1})

@@ -49,11 +49,13 @@ class PaperLMI:
     @cached_property
     def A_f(self) -> sp.csr_matrix:
         """Structure constraints of every block, A_f vec(P) = 0."""
-        rows, cols, vals = [], [], []
+        rows: list[int] = []
+        cols: list[int] = []
+        vals: list[float] = []
         r = 0
         k = self.size - 1
 
-        def put(entries):
+        def put(entries: list[tuple[int, int, float]]) -> None:
             nonlocal r
             for (row, col, value) in entries:
                 rows.append(r)
@@ -89,17 +91,20 @@ class PaperLMI:
         return sp.vstack([self.A_f, self.A_e]).tocsr()
 
     @cached_property
-    def _gram_factor(self):
+    def _gram_factor(self) -> tuple[np.ndarray, bool]:
         gram = (self.A @ self.A.T).toarray()
-        return la.cho_factor(gram)
+        factor: tuple[np.ndarray, bool] = la.cho_factor(gram)
+        return factor
 
     def pinv_times(self, v: np.ndarray) -> np.ndarray:
         """A+ v = A^T (A A^T)^-1 v."""
-        return self.A.T @ la.cho_solve(self._gram_factor, v)
+        out: np.ndarray = self.A.T @ la.cho_solve(self._gram_factor, v)
+        return out
 
     def project(self, v: np.ndarray) -> np.ndarray:
         """(I - A+ A) v: the component of vec-space vector v in null(A)."""
-        return v - self.pinv_times(self.A @ v)
+        out: np.ndarray = v - self.pinv_times(self.A @ v)
+        return out
 
     @property
     def q(self) -> np.ndarray:
@@ -107,7 +112,7 @@ class PaperLMI:
 
     # --- vec(P) <-> P-entry coordinates y = (mu f_z, t) ---------------------
     @cached_property
-    def _scatter(self):
+    def _scatter(self) -> np.ndarray:
         """vec indices of every block entry, (N, k+1, k+1)."""
         idx = np.empty((self.problem.count, self.size, self.size), dtype=int)
         for i in range(self.problem.count):
@@ -124,7 +129,8 @@ class PaperLMI:
 
     def unvec(self, v: np.ndarray) -> np.ndarray:
         """The diagonal blocks (N, k+1, k+1) of vec(P)."""
-        return v[self._scatter]
+        blocks: np.ndarray = v[self._scatter]
+        return blocks
 
     def flow_direction(self, blocks_P: np.ndarray) -> np.ndarray:
         r"""Eq. 15, the projected flow of the blocks P.

@@ -144,7 +144,8 @@ class NewtonRun:
     @property
     def converged(self) -> NDArray[np.bool_]:
         """True where the stopping test held, (B,)."""
-        return self.status == lib.TWIN_CONVERGED
+        converged: NDArray[np.bool_] = self.status == lib.TWIN_CONVERGED
+        return converged
 
     @classmethod
     def from_infos(cls, X: Array, infos: Any, trace: tuple[Array, Array, Array] | None = None

@@ -58,8 +58,8 @@ def newton_batch(
     X0: np.ndarray,
     tol: float = 1e-11,
     max_iter: int = 100,
-    on_iterate=None,
-):
+    on_iterate: Callable[[int, np.ndarray, np.ndarray, np.ndarray], None] | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Newton's method on B loads at once (the C core, :func:`twin.solvers.native.newton`).
 
     Args:
@@ -83,6 +83,8 @@ def newton_batch(
     run = native.newton(problem, wrenches, X0, tol=tol, max_iter=max_iter,
                         trace=on_iterate is not None)
     if on_iterate is not None:
+        assert run.trace_x is not None and run.trace_step is not None
+        assert run.trace_phi is not None
         for it, (xi, alpha, fi) in enumerate(zip(run.trace_x, run.trace_step, run.trace_phi), 1):
             on_iterate(it, xi[None], np.array([fi]), np.array([alpha]))
     return run.x, run.phi, run.kkt, run.iterations, run.nu

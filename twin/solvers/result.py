@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..contact import cone_margin, cone_use
 from ..problem import ForceProblem
+
+if TYPE_CHECKING:
+    from ..objectives.report import CapacityReport
 
 
 @dataclass(frozen=True)
@@ -56,7 +60,8 @@ class History:
 
     def normal_forces(self, scale: float) -> np.ndarray:
         """Normal force of every clamp per iterate, (K + 1, N) [N] for ``scale`` N per unit."""
-        return np.asarray(self.x)[..., 0] * scale
+        forces: np.ndarray = np.asarray(self.x)[..., 0] * scale
+        return forces
 
 
 @dataclass
@@ -103,7 +108,7 @@ class ForceResult:
     start_x: np.ndarray
     wall_time_s: float = 0.0
     objective_kind: str = "paper"
-    capacity: object | None = None
+    capacity: CapacityReport | None = None
 
     # scipy.optimize.OptimizeResult names
     @property
@@ -133,22 +138,26 @@ class ForceResult:
         """Soft contact's moment about each normal, (N,) [N m]; None for other models."""
         if self.problem.model.k != 3:
             return None
-        return self.x[:, 3] * self.problem.torsion_length_m * self.problem.scale
+        torsion: np.ndarray = self.x[:, 3] * self.problem.torsion_length_m * self.problem.scale
+        return torsion
 
     @property
     def normal_forces_N(self) -> np.ndarray:
         """Normal force of each clamp, (N,) [N]."""
-        return self.x[:, 0] * self.problem.scale
+        normal: np.ndarray = self.x[:, 0] * self.problem.scale
+        return normal
 
     @property
     def tangential_forces_N(self) -> np.ndarray:
         """Magnitude of each clamp's tangential force, (N,) [N]."""
-        return np.linalg.norm(self.x[:, 1:3], axis=1) * self.problem.scale
+        tangential: np.ndarray = np.linalg.norm(self.x[:, 1:3], axis=1) * self.problem.scale
+        return tangential
 
     @property
     def cone_margins_N(self) -> np.ndarray:
         """mu f_z - ||t|| per clamp, (N,) [N]; positive strictly inside."""
-        return cone_margin(self.x, self.problem.mu) * self.problem.scale
+        margins: np.ndarray = cone_margin(self.x, self.problem.mu) * self.problem.scale
+        return margins
 
     @property
     def cone_use(self) -> np.ndarray:

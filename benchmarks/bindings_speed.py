@@ -1,0 +1,184 @@
+"""This checkout against another commit (default ``main``) in the same run: the calls into the
+compiled core and the figures that depend on them.
+
+    python benchmarks/bindings_speed.py [--against main] [--rounds 3] [--quick]
+
+The other commit is installed once into out/baseline/ (its own extension, built by its own
+setup: the hand-written CPython bindings before issue 24, cffi after) and both are measured in
+child processes that alternate, round after round, so that they meet the same load on a shared
+machine; each figure is the best of its rounds (noise only ever slows a run down). Figures:
+
+- per call of the core: the closed loop's right-hand side and Jacobian (``ClosedLoop.rhs``,
+  ``.jacobian``: roll-2t's loop), Newton's method with no iteration (the binding's own cost:
+  arguments in, results out) and one Newton iteration on the paper example, Coulomb's return
+  map of 8 pads;
+- the paper example (8 clamps): the cold solve (``twin.solve`` on a fresh problem), the cold
+  solve with the problem's construction (``twin.solve(scenario.problem())``), the warm solve
+  (from the optimum of a load 2 % larger), the forward solve of its optimum's pressures
+  (``twin.forward.solve_forward``);
+- the roll (roll-2t, 90 deg; ``--quick`` 30 deg): the real-time factor.
+
+The aim (issue 24): none of the paper's or the roll's figures more than 10 % worse than the
+other commit's, the roll at least 10 x real time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIOS = ROOT / "scenarios"
+
+FIGURES = [  # key, label, unit, compared
+    ("rhs_us", "closed loop's rhs, per call", "us", False),
+    ("jacobian_us", "closed loop's Jacobian, per call", "us", False),
+    ("newton_call_us", "Newton, 0 iterations (the call itself)", "us", False),
+    ("newton_iteration_us", "one Newton iteration", "us", False),
+    ("return_map_us", "Coulomb's return map, 8 pads", "us", False),
+    ("paper_cold_ms", "paper: cold solve (fresh problem)", "ms", True),
+    ("paper_cold_built_ms", "paper: cold solve with construction", "ms", True),
+    ("paper_warm_ms", "paper: warm solve", "ms", True),
+    ("forward_ms", "paper: forward solve", "ms", True),
+    ("roll_realtime", "roll-2t: x real time", "x", True),
+]
+TOLERANCE = 0.10
+
+
+def _best_per_call(fn, calls: int, rounds: int = 5) -> float:
+    fn()
+    best = float("inf")
+    for _ in range(rounds):
+        start = time.perf_counter()
+        for _ in range(calls):
+            fn()
+        best = min(best, (time.perf_counter() - start) / calls)
+    return best
+
+
+def _median(make, solve, repeat: int) -> float:
+    solve(make())
+    problems = [make() for _ in range(repeat)]
+    times = []
+    for problem in problems:
+        start = time.perf_counter()
+        solve(problem)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def emit(quick: bool) -> dict:
+    """This process's figures (twin from wherever PYTHONPATH puts it)."""
+    import numpy as np
+
+    import twin
+    from twin.dynamics.roll import prepare_roll
+    from twin.forward import forward_fixture, forward_options, solve_forward
+    from twin.forward.coulomb import PadLaw, return_map
+    from twin.initial import initial_force
+    from twin.solvers import native
+
+    repeat = 50 if quick else 300
+    out = {}
+    roll_scenario = twin.load_scenario(SCENARIOS / "roll-2t.toml")
+    setup = prepare_roll(roll_scenario, motion={"turn_deg": 30.0})
+    loop, t, y = setup.loop, 0.5 * setup.profile.duration_s, setup.y0
+    out["rhs_us"] = 1e6 * _best_per_call(lambda: loop.rhs(t, y), 2000 if quick else 20000)
+    out["jacobian_us"] = 1e6 * _best_per_call(lambda: loop.jacobian(t, y),
+                                              500 if quick else 5000)
+
+    paper = twin.load_scenario(SCENARIOS / "paper-15t.toml")
+    problem = paper.problem()
+    x0 = initial_force(problem, "closure").x[None]
+    w = problem.wrench[None]
+    calls = 300 if quick else 3000
+    none = _best_per_call(lambda: native.newton(problem, w, x0, tol=0.0, max_iter=0), calls)
+    eight = _best_per_call(lambda: native.newton(problem, w, x0, tol=0.0, max_iter=8),
+                           calls // 3)
+    out["newton_call_us"] = 1e6 * none
+    out["newton_iteration_us"] = 1e6 * (eight - none) / 8
+
+    rng = np.random.default_rng(1)
+    gain = rng.normal(size=(8, 3, 2)) * 1e6
+    tangents = np.linalg.qr(rng.normal(size=(8, 3, 3)))[0]
+    law = PadLaw.build(gain, tangents[:, :, :2].copy(), tangents[:, :, 2].copy())
+    f_b = np.tile([1e3, 2e3, 5e3], (8, 1)).astype(float)
+    sigma_c = np.zeros((8, 2))
+    out["return_map_us"] = 1e6 * _best_per_call(lambda: return_map(f_b, law, 0.4, sigma_c),
+                                                calls)
+
+    out["paper_cold_ms"] = 1e3 * _median(paper.problem, twin.solve, repeat)
+    out["paper_cold_built_ms"] = 1e3 * _median(lambda: paper, lambda s: twin.solve(s.problem()),
+                                               repeat)
+    optimum = twin.solve(problem)
+    neighbour = problem.with_load(problem.wrench_N * 1.02)
+    out["paper_warm_ms"] = 1e3 * _median(lambda: neighbour,
+                                         lambda p: twin.solve(p, init=optimum), repeat)
+
+    from twin.arm.compliance import actuator_torque_Nm
+    from twin.pipeline import run
+
+    outcome = run(paper)
+    statics = outcome.statics
+    clamping = np.array([c == "clamping" for c in statics.chamber])
+    torque = actuator_torque_Nm(outcome.arms.arrays, statics.pressure_Pa, clamping)
+    options = forward_options(paper)
+    fx = forward_fixture(paper, outcome.arms, torque, options=options)
+    out["forward_ms"] = 1e3 * _median(lambda: fx, lambda f: solve_forward(f, options),
+                                      5 if quick else 30)
+
+    result = twin.roll(roll_scenario, motion={"turn_deg": 30.0 if quick else 90.0},
+                       progress=False)
+    out["roll_realtime"] = float(result.realtime_factor)
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--against", default="main", help="the other commit (a git ref)")
+    parser.add_argument("--rounds", type=int, default=None, help="alternations (3; quick 1)")
+    parser.add_argument("--quick", action="store_true", help="fewer repeats, a 30 deg roll (CI)")
+    parser.add_argument("--emit", action="store_true", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.emit:
+        print(json.dumps(emit(args.quick)))
+        return
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from baseline import alternate, commit_of, install
+
+    try:
+        site = install(args.against)
+    except (OSError, subprocess.CalledProcessError) as exc:  # no git history, or no build
+        print(f"cannot install {args.against!r} to compare with ({exc}); nothing measured")
+        return
+    rounds = args.rounds or (1 if args.quick else 3)
+    mine, theirs = alternate(site, Path(__file__).resolve(), ["--quick"] if args.quick else [],
+                             rounds)
+    print(f"this checkout against {args.against} ({commit_of(args.against)[:12]}), best of "
+          f"{rounds} alternating round(s) each")
+    print(f"{'':42s} {args.against:>10s} {'this':>10s} {'this/other':>11s}")
+    worse = []
+    for key, label, unit, compared in FIGURES:
+        a, b = theirs.get(key), mine.get(key)
+        if a is None or b is None:
+            continue
+        ratio = b / a
+        slower = (1 / ratio if unit == "x" else ratio) - 1
+        mark = ""
+        if compared and slower > TOLERANCE:
+            worse.append(label)
+            mark = "  > 10 % worse"
+        print(f"{label + ' [' + unit + ']':42s} {a:10.3f} {b:10.3f} {ratio:11.2f}{mark}")
+    roll = mine.get("roll_realtime") or 0.0
+    print(f"roll at {roll:.1f} x real time: {'meets' if roll >= 10 else 'misses'} the aim of 10")
+    print("none of the compared figures more than 10 % worse" if not worse
+          else f"more than 10 % worse: {', '.join(worse)}")
+
+
+if __name__ == "__main__":
+    main()
