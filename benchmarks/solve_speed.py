@@ -1,13 +1,16 @@
 """Speed of the force solvers (not a test): medians and ratios measured in one run.
 
 Prints, for the paper's example (8 clamps): newton cold (``twin.solve`` on a fresh problem
-object: its squeeze, the start and the iterations; and with the problem's construction too),
-warm (from the optimum of a neighbouring load), the compiled iterations alone, the flows, and
-the baselines in the same run: the independent SDP (cvxpy + Clarabel, the tests' reference) and
-Clarabel directly on an exact SOCP form of the same objective. Then, on rings of 16 clamps
-0.1 m apart along X0 (pads 0.27 m apart on a ring), for N = 128 ... 2048: one Newton iteration
-of the C core, the cold solve and the growth exponent of the cold solve in N, and the goals of
-issue 15 (paper cold under 0.3 ms, 2048 cold under 30 ms, exponent at most 1.1).
+object: its squeeze, the start and the iterations, one call of the C core; and with the
+problem's construction too, ``twin.solve(scenario.problem())``), warm (from the optimum of a
+neighbouring load), the compiled iterations alone, the flows, and the baselines in the same
+run: the independent SDP (cvxpy + Clarabel, the tests' reference) and Clarabel directly on an
+exact SOCP form of the same objective. Then, on rings of 16 clamps 0.1 m apart along X0 (pads
+0.27 m apart on a ring), for N = 128 ... 2048: one Newton iteration of the C core, the cold
+solve and the growth exponent of the cold solve in N. Goals: issue 24's cold solve under
+0.2 ms and with its construction under 0.3 ms, each also as a share of Clarabel's time in the
+same run (the goals over Clarabel's 1.4 ms on the issue's machine: robust to a loaded one);
+issue 15's 2048 cold under 30 ms and exponent at most 1.1.
 
     python benchmarks/solve_speed.py [--quick] [--repeat 30]
 
@@ -35,7 +38,16 @@ from twin.frames import ring_frames
 from twin.problem import ForceProblem
 from twin.solvers import native
 
-GOALS = {"paper cold [ms]": 0.3, "2048 cold [ms]": 30.0, "exponent 128..2048": 1.1}
+CLARABEL_MS = 1.4
+"""Clarabel on the paper's SOCP on the machine of issue 24's goals [ms]."""
+GOALS = {
+    "paper cold [ms]": (0.2, "issue 24"),
+    "paper cold / Clarabel": (0.2 / CLARABEL_MS, "issue 24, scaled"),
+    "paper cold built [ms]": (0.3, "issue 24"),
+    "paper cold built / Clarabel": (0.3 / CLARABEL_MS, "issue 24, scaled"),
+    "2048 cold [ms]": (30.0, "issue 15"),
+    "exponent 128..2048": (1.1, "issue 15"),
+}
 
 
 def median_time(fn, repeat: int) -> float:
@@ -121,7 +133,9 @@ def paper_rows(args) -> dict[str, float]:
     socp = times[rows[-1][0]]
     for name, _, _ in rows:
         print(f"{name:58s} {1e3 * times[name]:10.3f} {times[name] / socp:8.2f}")
-    return {"paper cold [ms]": 1e3 * times[rows[0][0]]}
+    cold, built = times[rows[0][0]], times[rows[1][0]]
+    return {"paper cold [ms]": 1e3 * cold, "paper cold / Clarabel": cold / socp,
+            "paper cold built [ms]": 1e3 * built, "paper cold built / Clarabel": built / socp}
 
 
 def scaling_rows(args) -> dict[str, float]:
@@ -157,11 +171,11 @@ def main() -> None:
     if args.repeat is None:
         args.repeat = 10 if args.quick else 30
     found = paper_rows(args) | scaling_rows(args)
-    print("\ngoals (issue 15)")
-    for name, goal in GOALS.items():
+    print("\ngoals")
+    for name, (goal, source) in GOALS.items():
         if name in found:
             verdict = "met" if found[name] <= goal else "NOT met"
-            print(f"  {name:22s} {found[name]:9.3f}  goal <= {goal:g}: {verdict}")
+            print(f"  {name:28s} {found[name]:9.3f}  goal <= {goal:.3g} ({source}): {verdict}")
 
 
 if __name__ == "__main__":

@@ -142,3 +142,44 @@ def test_a_callback_sees_every_iterate_of_the_cold_solve_and_can_stop_it(paper):
     stopped = twin.solve(paper.problem(), callback=stop)
     assert stopped.status == "stopped" and stopped.iterations == 3
     np.testing.assert_array_equal(stopped.x, full.history.x[3])
+
+
+RANK_LAYOUTS = [  # (angles [deg], contact model, axial [m] or None, the rank)
+    ([22.5 + 45 * i for i in range(8)], "point", None, 6),
+    ([22.5 + 45 * i for i in range(8)], "frictionless", None, 2),  # radial pushes: F_y, F_z
+    ([0, 120, 240], "frictionless", None, 2),
+    ([0, 180], "point", None, 5),  # two opposite pads: no moment about their common line
+    ([10], "soft", None, 4),  # one pad: its force and its torsion
+    ([0, 90, 180, 270], "soft", [0.0, 0.3, 0.0, -0.3], 6),
+]
+
+
+@pytest.mark.parametrize("angles, model, axial, rank", RANK_LAYOUTS)
+def test_the_compiled_rank_is_grasp_ranks(angles, model, axial, rank):
+    """twin_fixture_rank (the check every problem makes) gives twin.grasp.grasp_rank's rank
+    and numpy's singular values of W G, full rank or not."""
+    from twin.core import ffi, lib, workspace
+    from twin.core import fixture as c_fixture
+    from twin.grasp import grasp_rank
+
+    scenario = ring_scenario(angles, model=model, axial=axial)
+    if rank < 6:
+        with pytest.raises(twin.ScenarioError, match=f"rank {rank} < 6"):
+            scenario.problem()
+        problem = object.__new__(ForceProblem)  # the same fixture, unchecked
+        problem.__dict__.update(frames=scenario.frames(), model=contact_model(model), mu=0.4,
+                                wp=2.0, wi=0.1, wrench_N=np.zeros(6), force_unit="kN",
+                                torsion_length_m=scenario.fixture.soft_contact_length_m,
+                                names=())
+    else:
+        problem = scenario.problem()
+    length = problem.reference_length_m
+    sv = ffi.new("double[6]")
+    got = lib.twin_fixture_rank(c_fixture(problem), length, 1e-9, sv,
+                                workspace(problem.count, problem.size))
+    weighted = np.array([1, 1, 1, 1 / length, 1 / length, 1 / length])[:, None] * problem.G
+    expected = np.zeros(6)
+    values = np.linalg.svd(weighted, compute_uv=False)
+    expected[:len(values)] = values
+    assert (got, grasp_rank(problem.G, length).rank) == (rank, rank)
+    np.testing.assert_allclose(list(sv), expected, rtol=0, atol=1e-12 * expected[0])

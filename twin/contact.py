@@ -98,7 +98,10 @@ def wrench_basis(
     blocks = np.empty((len(positions), 6, model.size))
     for j, direction in enumerate(columns):
         blocks[:, :3, j] = direction
-        blocks[:, 3:, j] = cross(positions, direction)
+    # r_i x each column at once: the directions (N, 3, c), r_i broadcast over the columns
+    blocks[:, 3:, : len(columns)] = cross(positions[:, None, :],
+                                         blocks[:, :3, : len(columns)].transpose(0, 2, 1)
+                                         ).transpose(0, 2, 1)
     if model.k == 3:
         blocks[:, :3, 3] = 0.0
         blocks[:, 3:, 3] = torsion_length_m * normals

@@ -107,15 +107,17 @@ def ring_frames(
             f"unknown tangent convention {tangent_convention!r}; known: {TANGENT_CONVENTIONS}",
         )
     theta = np.deg2rad(np.asarray(angles_deg, dtype=float))
-    count = len(theta)
-    radial = np.stack([np.zeros(count), np.cos(theta), np.sin(theta)], axis=1)
-    positions = radial * np.asarray(radii_m, dtype=float)[:, None]
-    positions[:, 0] = axial_m
-    normals = -radial
-    tangents_1 = np.tile([-1.0, 0.0, 0.0], (count, 1))
+    cos, sin, radii = np.cos(theta), np.sin(theta), np.asarray(radii_m, dtype=float)
+    positions, normals, tangents_1 = np.zeros((3, len(theta), 3))  # component by component:
+    positions[:, 0] = axial_m  # a few clamps cost numpy's per-call overhead, not arithmetic
+    positions[:, 1] = cos * radii
+    positions[:, 2] = sin * radii
+    normals[:, 0] = -0.0  # -(0, cos, sin), signs of zero included
+    normals[:, 1] = -cos
+    normals[:, 2] = -sin
+    tangents_1[:, 0] = -1.0
     tangents_2 = cross(normals, tangents_1)
     if tangent_convention == "paper":
         # The paper's y_i: + for odd clamp numbers (left-handed frames), - for even.
-        odd = (np.arange(count) % 2) == 0
-        tangents_2[odd] *= -1.0
+        tangents_2[0::2] *= -1.0  # clamps 1, 3, 5, ... (indices 0, 2, 4, ...)
     return ContactFrames(positions, normals, tangents_1, tangents_2)

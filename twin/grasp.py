@@ -45,15 +45,6 @@ class GraspRank:
         return [describe_wrench_direction(d) for d in self.unresisted]
 
 
-def has_full_rank(G: np.ndarray, reference_length_m: float, rtol: float = 1e-9) -> bool:
-    """True when :func:`grasp_rank` would say 6, from the singular values alone (no vectors:
-    the cheap check every problem makes; the directions are computed only when it fails)."""
-    scale = np.concatenate([np.ones(3), np.full(3, 1.0 / reference_length_m)])
-    with single_blas_thread(G.size):
-        sv = np.linalg.svd(scale[:, None] * G, compute_uv=False)
-    return bool(sv.size == 6 and sv[0] > 0 and sv[5] > rtol * sv[0])
-
-
 def grasp_rank(G: np.ndarray, reference_length_m: float, rtol: float = 1e-9) -> GraspRank:
     """Rank of G with forces and moments made comparable by ``reference_length_m``.
 

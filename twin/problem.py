@@ -17,12 +17,17 @@ from functools import cached_property
 
 import numpy as np
 
+from . import core
 from .closure import squeeze_force
 from .contact import ContactModel, wrench_basis
 from .errors import ScenarioError
 from .frames import ContactFrames
-from .grasp import GraspRank, clamping_matrix, grasp_rank, has_full_rank
+from .grasp import GraspRank, clamping_matrix, grasp_rank
 from .units import force_scale
+
+RANK_RTOL = 1e-9
+"""Singular values of G below this share of the largest count as rank lost
+(:func:`twin.grasp.grasp_rank`'s default)."""
 
 
 @dataclass(frozen=True)
@@ -57,7 +62,7 @@ class ForceProblem:
                 self, "names", tuple(f"clamp_{i + 1}" for i in range(self.frames.count))
             )
         object.__setattr__(self, "wrench_N", np.asarray(self.wrench_N, dtype=float).reshape(6))
-        if not has_full_rank(self.G, self.reference_length_m) and self.rank.rank < 6:
+        if self.core_rank() < 6 and self.rank.rank < 6:
             rank = self.rank
             missing = "; ".join(rank.describe())
             raise ScenarioError(
@@ -88,7 +93,7 @@ class ForceProblem:
     def reference_length_m(self) -> float:
         """Typical lever arm, the mean contact distance from the centre [m]."""
         p = self.frames.positions
-        return float(np.sqrt(np.einsum("ij,ij->i", p, p)).mean()) or 1.0
+        return float(np.sqrt((p * p).sum(axis=1)).sum()) / len(p) or 1.0
 
     # --- matrices ----------------------------------------------------------
     @cached_property
@@ -103,6 +108,14 @@ class ForceProblem:
     def G(self) -> np.ndarray:
         """Clamping matrix, (6, N (k + 1))."""
         return clamping_matrix(self.blocks)
+
+    def core_rank(self) -> int:
+        """The rank of G with moments over the reference length, by the compiled core
+        (``twin_fixture_rank``: the singular values alone, the check every problem makes; the
+        missing directions come from :attr:`rank` when it fails)."""
+        return int(core.lib.twin_fixture_rank(
+            core.fixture(self), self.reference_length_m, RANK_RTOL, core.ffi.NULL,
+            core.workspace(self.count, self.size)))
 
     @cached_property
     def rank(self) -> GraspRank:
@@ -129,6 +142,11 @@ class ForceProblem:
     def wrench(self) -> np.ndarray:
         """w in objective units, (6,)."""
         return self.wrench_N / self.scale
+
+    def __getstate__(self) -> dict[str, object]:
+        """What pickling and deep copies keep: everything but the core's C structs (built
+        again on first use)."""
+        return {k: v for k, v in self.__dict__.items() if not k.startswith("_core_")}
 
     def with_load(self, wrench_N: np.ndarray) -> ForceProblem:
         """The same fixture with another load (cached matrices are shared)."""

@@ -104,6 +104,14 @@ typedef struct twin_workspace twin_workspace;
 twin_workspace *twin_workspace_new(int count, int size, int rows);
 void twin_workspace_free(twin_workspace *workspace);
 
+/* The rank of G with moments over length_m (W G, W = diag(1, 1, 1, 1/L, 1/L, 1/L): forces and
+ * moments made comparable), counting the singular values above rtol times the largest
+ * (twin.grasp.grasp_rank's test, rtol 1e-9); the six singular values, descending, into sv
+ * (may be NULL). One-sided Jacobi rotations on the rows of W G (in workspace, which must hold
+ * the fixture): high relative accuracy, O(N). -1 for a bad fixture, workspace or length. */
+int twin_fixture_rank(const twin_fixture *fixture, double length_m, double rtol, double sv[6],
+                      twin_workspace *workspace);
+
 /* ---- Newton's method ------------------------------------------------------------------- */
 
 /* What Newton's method minimises on G x = w:
