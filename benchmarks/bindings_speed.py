@@ -16,6 +16,8 @@ machine; each figure is the best of its rounds (noise only ever slows a run down
   solve with the problem's construction (``twin.solve(scenario.problem())``), the warm solve
   (from the optimum of a load 2 % larger), the forward solve of its optimum's pressures
   (``twin.forward.solve_forward``);
+- the hardware-aware objectives: ``solve_objective(problem, "min-pressure", arms)`` and the
+  disturbance margin (13 rays and the worst direction, with the arm poses) at a 10 bar supply;
 - the roll (roll-2t, 90 deg; ``--quick`` 30 deg): the real-time factor.
 
 The aim (issue 24): none of the paper's or the roll's figures more than 10 % worse than the
@@ -45,6 +47,8 @@ FIGURES = [  # key, label, unit, compared
     ("paper_cold_built_ms", "paper: cold solve with construction", "ms", True),
     ("paper_warm_ms", "paper: warm solve", "ms", True),
     ("forward_ms", "paper: forward solve", "ms", True),
+    ("objective_ms", "paper: min-pressure objective", "ms", True),
+    ("margin_ms", "paper at 10 bar: disturbance margin", "ms", True),
     ("roll_realtime", "roll-2t: x real time", "x", True),
 ]
 TOLERANCE = 0.10
@@ -132,6 +136,17 @@ def emit(quick: bool) -> dict:
     out["forward_ms"] = 1e3 * _median(lambda: fx, lambda f: solve_forward(f, options),
                                       5 if quick else 30)
 
+    from twin.arm import FixtureArms
+    from twin.objectives import disturbance_margin, solve_objective
+
+    arms = FixtureArms.from_scenario(paper)
+    out["objective_ms"] = 1e3 * _median(lambda: problem,
+                                        lambda p: solve_objective(p, "min-pressure", arms),
+                                        5 if quick else 30)
+    rich = paper.updated({"arm.supply_pressure_Pa": 10e5})
+    rich_outcome = run(rich)
+    out["margin_ms"] = 1e3 * _median(lambda: rich_outcome, disturbance_margin, 2 if quick else 9)
+
     result = twin.roll(roll_scenario, motion={"turn_deg": 30.0 if quick else 90.0},
                        progress=False)
     out["roll_realtime"] = float(result.realtime_factor)
@@ -152,9 +167,15 @@ def main() -> None:
     from baseline import alternate, commit_of, install
 
     try:
-        site = install(args.against)
+        same = commit_of(args.against) == commit_of("HEAD")
+        site = None if same else install(args.against)
     except (OSError, subprocess.CalledProcessError) as exc:  # no git history, or no build
         print(f"cannot install {args.against!r} to compare with ({exc}); nothing measured")
+        return
+    if site is None:  # CI: main is this checkout; its own figures, so the code cannot rot
+        print(f"{args.against} is this checkout: its figures alone")
+        for key, value in emit(args.quick).items():
+            print(f"  {key:22s} {value:10.3f}")
         return
     rounds = args.rounds or (1 if args.quick else 3)
     mine, theirs = alternate(site, Path(__file__).resolve(), ["--quick"] if args.quick else [],

@@ -16,6 +16,13 @@ def test_no_module_of_twin_is_in_an_import_circle():
     assert not unknown, "import circles:\n" + "\n".join(report)
 
 
+def test_no_module_imports_from_a_layer_above_its_own():
+    """docs/ARCHITECTURE.md's layers (twin.devtools.imports.LAYERS) hold: nothing imports up."""
+    up = imports.upward(imports.graph())
+    assert not up, "imports from a lower layer to a higher one (fix them, or the layers):\n" + \
+        "\n".join(f"{a} -> {b}" for a, b in up)
+
+
 def test_the_layers_named_in_the_issue_import_one_way():
     """problem -> closure (the squeeze) and never back; pipeline -> objectives, the comparison
     above both; solvers -> initial and never back."""
@@ -77,4 +84,4 @@ def test_the_command_reports_and_exits_zero_on_known_circles_only():
                          capture_output=True,
                          text=True)
     assert run.returncode == 0, run.stdout + run.stderr
-    assert "0 not known" in run.stdout
+    assert "0 not known" in run.stdout and "0 upward imports" in run.stdout

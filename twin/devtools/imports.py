@@ -1,6 +1,7 @@
 """The import graph of the twin package, and every circle in it.
 
-    python -m twin.devtools.imports            # every circle; exit 1 on one not known
+    python -m twin.devtools.imports            # every circle and upward import; exit 1 on
+                                               # one (circles in KNOWN_CIRCLES excepted)
     python -m twin.devtools.imports --graph    # also each module's imports within twin
 
 Each module's imports within ``twin`` are read from its source (``ast``: no module is
@@ -9,7 +10,8 @@ first use is an import all the same, only later). Imports under ``if TYPE_CHECKI
 annotations, not dependencies, and are left out. Importing ``twin.a.b`` runs ``twin/a``'s
 ``__init__`` first, so it is an edge to ``twin.a`` too (unless the importer lives in
 ``twin.a`` itself). A circle is a strongly connected component of that graph (Tarjan's
-algorithm) with more than one module, or a module that imports itself.
+algorithm) with more than one module, or a module that imports itself; an upward import goes
+from a layer of :data:`LAYERS` to a higher one.
 
 The data flows one way (docs/ARCHITECTURE.md): the problem, the optimizer, the arm statics
 and the forward twin, then the consumers; a circle says that two layers know each other.
@@ -28,6 +30,23 @@ from pathlib import Path
 PACKAGE = "twin"
 ROOT = Path(__file__).resolve().parents[1]
 
+LAYERS: tuple[tuple[str, ...], ...] = (
+    ("errors", "units", "threads", "io", "validation", "templating", "core"),
+    ("frames", "contact", "grasp", "objective", "arm"),
+    ("closure", "problem"),
+    ("scenario", "feasibility", "holding", "initial"),
+    ("solvers",),
+    ("objectives",),
+    ("pipeline",),
+    ("report", "comparison", "forward"),
+    ("dynamics",),
+    ("record", "fmu", "study", "paper"),
+    ("cli", "devtools"),
+)
+"""The layers of docs/ARCHITECTURE.md, lowest first, by top-level module of twin: a module
+imports from its own layer or the ones below. A top-level module not listed here is reported
+(give it a layer) but fails nothing."""
+
 KNOWN_CIRCLES: tuple[str, ...] = ("twin.fmu",)
 """Packages whose internal circle is known and due to be removed: a circle all of whose
 modules lie inside one of these is reported but does not fail the check. twin/fmu's ring
@@ -45,9 +64,18 @@ def module_name(path: Path, root: Path = ROOT) -> str:
 
 
 def modules(root: Path = ROOT) -> dict[str, Path]:
-    """Every module of the package: name -> source file."""
+    """Every module of the package: name -> source file (in regular packages only: the build
+    script in twin/native, a folder of C sources, is no module of twin)."""
+    def packaged(path: Path) -> bool:
+        folder = path.parent
+        while folder != root.parent:
+            if not (folder / "__init__.py").is_file():
+                return False
+            folder = folder.parent
+        return True
+
     return {module_name(p, root): p for p in sorted(root.rglob("*.py"))
-            if "__pycache__" not in p.parts}
+            if "__pycache__" not in p.parts and packaged(p)}
 
 
 def _is_type_checking(test: ast.expr) -> bool:
@@ -68,15 +96,6 @@ def _import_nodes(tree: ast.AST) -> Iterator[ast.Import | ast.ImportFrom]:
         stack.extend(ast.iter_child_nodes(node))
 
 
-def _resolve(name: str, known: dict[str, Path]) -> str | None:
-    """The longest prefix of a dotted name that is a module of the package."""
-    parts = name.split(".")
-    while parts:
-        candidate = ".".join(parts)
-        if candidate in known:
-            return candidate
-        parts.pop()
-    return None
 
 
 def imports_of(name: str, path: Path, known: dict[str, Path]) -> set[str]:
@@ -96,11 +115,8 @@ def imports_of(name: str, path: Path, known: dict[str, Path]) -> set[str]:
             # from pkg import sub: the submodule when there is one, else the module pkg itself
             names = [f"{stem}.{alias.name}" if f"{stem}.{alias.name}" in known else stem
                      for alias in node.names]
-        for target in names:
-            if target == PACKAGE or target.startswith(PACKAGE + "."):
-                resolved = _resolve(target, known)
-                if resolved is not None:
-                    targets.add(resolved)
+        # a name that is no module of the source tree (the compiled twin._core) is no edge
+        targets.update(t for t in names if t in known)
     # importing twin.a.b runs twin.a's __init__ first (unless the importer is inside twin.a)
     for target in list(targets):
         parts = target.split(".")
@@ -183,6 +199,30 @@ def cycle_path(component: Iterable[str], edges: dict[str, set[str]]) -> list[str
     return sorted(members)
 
 
+def layer_of(module: str) -> int | None:
+    """The layer of a module of twin (its top-level module's), or None if it has none; the
+    package ``twin`` itself is layer 0."""
+    parts = module.split(".")
+    if len(parts) == 1:
+        return 0
+    for depth, names in enumerate(LAYERS):
+        if parts[1] in names:
+            return depth
+    return None
+
+
+def upward(edges: dict[str, set[str]]) -> list[tuple[str, str]]:
+    """Every import from a lower layer to a higher one (both layered), sorted."""
+    found = []
+    for a, targets in edges.items():
+        la = layer_of(a)
+        for b in targets:
+            lb = layer_of(b)
+            if la is not None and lb is not None and lb > la:
+                found.append((a, b))
+    return sorted(found)
+
+
 def is_known(component: Iterable[str]) -> bool:
     """True when every module of the circle lies inside one package of :data:`KNOWN_CIRCLES`."""
     return any(all(m == p or m.startswith(p + ".") for m in component) for p in KNOWN_CIRCLES)
@@ -202,9 +242,14 @@ def main(argv: list[str] | None = None) -> int:
         label = "known, to be removed" if is_known(component) else "CIRCLE"
         print(f"{label}: {len(component)} modules: {' -> '.join(cycle_path(component, edges))}")
         print(f"    {', '.join(component)}")
+    up = upward(edges)
+    for a, b in up:
+        print(f"UPWARD: {a} (layer {layer_of(a)}) imports {b} (layer {layer_of(b)})")
+    for name in sorted({m.split(".")[1] for m in edges if "." in m and layer_of(m) is None}):
+        print(f"note: twin.{name} has no layer in twin.devtools.imports.LAYERS")
     print(f"{len(edges)} modules, {sum(map(len, edges.values()))} imports within {PACKAGE}; "
-          f"{len(found)} circles ({len(new)} not known)")
-    return 1 if new else 0
+          f"{len(found)} circles ({len(new)} not known), {len(up)} upward imports")
+    return 1 if new or up else 0
 
 
 if __name__ == "__main__":

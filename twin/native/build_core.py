@@ -9,7 +9,7 @@ every C file of twin/native except the FMU's own glue (fmi*.c, fmu_*.c) and expo
 and ``lib``: every declared function, struct, enum and constant, by its C name.
 :mod:`twin.core` is the Python side.
 
-    python twin/native/build_core.py     # the same extension, built in place (for debugging)
+    python twin/native/build_core.py     # prints the cdef: the declarations cffi reads
 """
 
 from __future__ import annotations
@@ -72,4 +72,4 @@ ffibuilder.set_source(
 )
 
 if __name__ == "__main__":
-    ffibuilder.compile(tmpdir=str(NATIVE.parent.parent), verbose=True)
+    print(cdef())
