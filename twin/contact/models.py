@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ScenarioError
+from ..errors import ScenarioError
 
 
 @dataclass(frozen=True)

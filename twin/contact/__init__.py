@@ -1,0 +1,29 @@
+"""Contact between a clamp pad and the part.
+
+- :mod:`twin.contact.models`: the contact models of the optimizer (Section 2.1): frictionless,
+  point and soft contact, their wrench bases and description matrices. Every name is re-exported
+  here, so ``from twin.contact import cone_margin`` keeps working.
+- :mod:`twin.contact.felt`: the felt's law, pressure against compression (Winkler layer).
+- :mod:`twin.contact.patch`: the felt patch of a pad pressed on the part's cylinder: its shape,
+  pressure, centre of pressure, torsional friction and the soft-finger length e.
+"""
+
+from .models import (
+    CONTACT_MODELS,
+    ContactModel,
+    cone_margin,
+    cone_use,
+    contact_model,
+    description_matrices,
+    wrench_basis,
+)
+
+__all__ = [
+    "CONTACT_MODELS",
+    "ContactModel",
+    "cone_margin",
+    "cone_use",
+    "contact_model",
+    "description_matrices",
+    "wrench_basis",
+]
