@@ -1,0 +1,1 @@
+"""The part's thin wall under the clamp pads (placeholder; filled below)."""
