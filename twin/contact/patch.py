@@ -159,8 +159,9 @@ class PatchResult:
         tangential_stiffness_N_per_m: G A / t, (P,) [N/m].
         torsional_stiffness_Nm_per_rad: (G / t) polar moment of the contact area, (P,).
         rocking_stiffness_Nm_per_rad: about u (adapt) and s (tilt), (P, 2).
-        nodes_m: Quadrature nodes (u, s), (P, Q, 2) [m].
-        weights_m2: Quadrature weights, (P, Q) [m^2] (0 outside the contact).
+        nodes_m: A quadrature of the patch, nodes (u, s), (P, Q, 2) [m] (for loads on the wall,
+            plots, and any other integral over the patch).
+        weights_m2: Its weights, (P, Q) [m^2] (0 outside the contact).
         pressure_Pa: Pressure at the nodes, (P, Q) [Pa]: sum(weights * pressure) = f_n.
     """
 
@@ -256,6 +257,7 @@ class _Geometry:
         self.beta = beta
         self.tilted = bool(np.any(beta != 0.0))
         self.rule_s = _gauss(n_s)
+        self.rule_s_split = _gauss(max(n_s, 6))  # for kinked integrands (the torsion)
         self.rule_u = _smoothstep_rule(n_u)
         hw = 0.5 * self.W
         # the gap g = -alpha s + beta u + c s^2 without the approach: its extremes over the pad
@@ -305,7 +307,7 @@ class _Geometry:
 
     def s_rule(self, d, u, extra=None):
         """Circumferential nodes and weights at the axial nodes u, (P, Nu, Ns): pieces split at
-        the roots of delta (and at ``extra``, (P,), if given)."""
+        the roots of delta (and at ``extra``, (P,), if given, with at least 6 nodes a piece)."""
         hw = 0.5 * self.W
         h = d[:, None] - self.beta[:, None] * u
         r1, r2 = _roots(self.c[:, None], self.alpha[:, None], h, hw)
@@ -314,7 +316,7 @@ class _Geometry:
         if extra is not None:
             parts.append(np.broadcast_to(np.clip(extra, -hw, hw)[:, None], r1.shape))
         breaks = np.sort(np.stack(parts, axis=-1), axis=-1)
-        return _pieces(breaks, self.rule_s)
+        return _pieces(breaks, self.rule_s if extra is None else self.rule_s_split)
 
     def quadrature(self, d, split_at=None):
         """Nodes u, s and weights over the whole pad, each (P, Nu, Ns). ``split_at`` (P, 2) adds
@@ -341,7 +343,7 @@ def felt_patch(
     tilt_rad=0.0,
     *,
     nodes_u: int = 6,
-    nodes_s: int = 4,
+    nodes_s: int | None = None,
     tolerance: float = 1e-12,
     max_iterations: int = 60,
 ) -> PatchResult:
@@ -355,7 +357,8 @@ def felt_patch(
         adapt_rad: alpha, the pad's rotation about u (X0) relative to the part's tangent plane,
             (P,) or scalar [rad].
         tilt_rad: beta, its rotation about s (circumferential), (P,) or scalar [rad].
-        nodes_u, nodes_s: Gauss nodes per piece along u and s.
+        nodes_u, nodes_s: Gauss nodes per piece along u and s; nodes_s None: 2 for the linear
+            felt (exact: the integrand is quadratic in s), 10 for a stiffening one.
         tolerance: Relative tolerance on f_n.
         max_iterations: Newton steps at most.
 
@@ -409,7 +412,10 @@ def _evaluate(geo: _Geometry, felt: Felt, d, force, u, s, w, delta) -> PatchResu
     tangent = felt.tangent(delta)
     # raw moments in one pass: [p, p u, p s, 1, u, s, u^2, s^2 (contact), t, t u, t s, t u^2,
     # t s^2 (tangent stiffness)]
-    uu, ss = u * u, s * s
+    ss = s * s
+    # untilted: one axial station stands for all (the integrand does not depend on u), and
+    # the axial second moment is that of the full length, L^2 / 12 per unit weight
+    uu = u * u if geo.tilted else np.full_like(u, L * L / 12.0)
     rows = np.stack([p, p * u, p * s, contact, contact * u, contact * s, contact * uu,
                      contact * ss, tangent, tangent * u, tangent * s, tangent * uu, tangent * ss])
     m = np.sum(w * rows, axis=(2, 3))
@@ -424,16 +430,20 @@ def _evaluate(geo: _Geometry, felt: Felt, d, force, u, s, w, delta) -> PatchResu
     rock = np.stack([m[12] - 2 * s_c * m[10] + s_c**2 * k_n,
                      m[11] - 2 * u_c * m[9] + u_c**2 * k_n], axis=-1)
     G_t = felt.shear_Pa / felt.thickness_m
-    wc = w * contact
 
-    # twisting centre: Weiszfeld's iteration for the pressure's geometric median (nodes split
-    # through the centre of pressure), then the torsion integral with its kink split out there
+    # twisting centre: Newton's method for the pressure's geometric median (nodes split through
+    # the centre of pressure), then the torsion integral with its kink split out there
     centre = cop.copy()
     scale = L + W
-    ut, st, wt = geo.quadrature(d, split_at=centre)
-    flat_u = ut.reshape(len(d), -1)
-    flat_s = st.reshape(len(d), -1)
-    flat_w = (wt * felt.pressure(geo.compression(d, ut, st))).reshape(len(d), -1)
+    def split_quadrature(at):
+        ut, st, wt = geo.quadrature(d, split_at=at)
+        dt = geo.compression(d, ut, st)
+        flat_p = felt.pressure(dt).reshape(len(d), -1)
+        flat_wt = np.where(dt > 0.0, wt, 0.0).reshape(len(d), -1)
+        return (ut.reshape(len(d), -1), st.reshape(len(d), -1), flat_wt, flat_p,
+                flat_wt * flat_p)
+
+    flat_u, flat_s, flat_wt, flat_p, flat_w = split_quadrature(centre)
     for _ in range(12):
         # Newton on M(c) = sum w |r - c|: gradient -sum w n, Hessian sum w (I - n n^T) / |r - c|
         du = flat_u - centre[:, :1]
@@ -457,10 +467,7 @@ def _evaluate(geo: _Geometry, felt: Felt, d, force, u, s, w, delta) -> PatchResu
             break
     moved = np.max(np.abs(centre - cop), axis=-1)
     if np.any(moved > 1e-7 * scale):
-        ut, st, wt = geo.quadrature(d, split_at=centre)
-        flat_u = ut.reshape(len(d), -1)
-        flat_s = st.reshape(len(d), -1)
-        flat_w = (wt * felt.pressure(geo.compression(d, ut, st))).reshape(len(d), -1)
+        flat_u, flat_s, flat_wt, flat_p, flat_w = split_quadrature(centre)
     twist = np.sum(flat_w * np.hypot(flat_u - centre[:, :1], flat_s - centre[:, 1:]), axis=1)
     e = np.where(loaded, twist / safe_f, 0.0)
 
@@ -473,7 +480,7 @@ def _evaluate(geo: _Geometry, felt: Felt, d, force, u, s, w, delta) -> PatchResu
     pieces = np.stack([r1 + hw, r2 - r1, hw - r2], axis=-1)
     width = np.sum(np.where(inside > 0, pieces, 0.0), axis=-1) * loaded
     h_s = d + alpha * s_c - c * s_c**2
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         u_edge = np.where(beta != 0, h_s / np.where(beta != 0, beta, 1.0), np.inf)
     lo = np.where(beta < 0, np.clip(u_edge, -hL, hL), -hL)
     hi = np.where(beta > 0, np.clip(u_edge, -hL, hL), hL)
@@ -526,9 +533,9 @@ def _evaluate(geo: _Geometry, felt: Felt, d, force, u, s, w, delta) -> PatchResu
         tangential_stiffness_N_per_m=G_t * area * loaded,
         torsional_stiffness_Nm_per_rad=G_t * polar * loaded,
         rocking_stiffness_Nm_per_rad=rock * loaded[:, None],
-        nodes_m=np.stack([u, s], axis=-1).reshape(len(d), -1, 2),
-        weights_m2=wc.reshape(len(d), -1),
-        pressure_Pa=p.reshape(len(d), -1),
+        nodes_m=np.stack([flat_u, flat_s], axis=-1),
+        weights_m2=flat_wt,
+        pressure_Pa=flat_p,
     )
 
 
@@ -542,13 +549,15 @@ def _setup(part_radius_m, pad, felt, adapt_rad, tilt_rad, nodes_u, nodes_s, *fir
         raise ValueError(f"part_radius_m must be finite and > 0, got {radius}")
     if not (np.all(np.isfinite(alpha)) and np.all(np.isfinite(beta))):
         raise ValueError("adapt_rad and tilt_rad must be finite")
+    if nodes_s is None:
+        nodes_s = 2 if felt.stiffening == 0.0 else 10
     geo = _Geometry(pad, pad.curvature_mismatch(radius), alpha, beta, nodes_u, nodes_s)
     return pad, felt, geo, arrays[3:]
 
 
 def felt_patch_at_approach(
     approach_m, part_radius_m, pad: Pad | None = None, felt: Felt | None = None,
-    adapt_rad=0.0, tilt_rad=0.0, *, nodes_u: int = 6, nodes_s: int = 4,
+    adapt_rad=0.0, tilt_rad=0.0, *, nodes_u: int = 6, nodes_s: int | None = None,
 ) -> PatchResult:
     """The patch at a given approach d (the compression on the pad centre's normal) instead of
     a force: no iteration. Arguments as :func:`felt_patch`; approach_m (P,) or scalar [m]."""
@@ -563,7 +572,7 @@ def felt_patch_at_approach(
 
 def max_normal_force_N(
     allowable_pressure_Pa, part_radius_m, pad: Pad | None = None, felt: Felt | None = None,
-    adapt_rad=0.0, tilt_rad=0.0, *, nodes_u: int = 6, nodes_s: int = 4,
+    adapt_rad=0.0, tilt_rad=0.0, *, nodes_u: int = 6, nodes_s: int | None = None,
 ) -> np.ndarray:
     r"""The largest normal force whose peak skin pressure is at most the allowable one [N], (P,).
 

@@ -35,6 +35,8 @@ class PatchTable:
         width_m: (P, G) [m].
         torsional_stiffness_Nm_per_rad: (P, G).
         top_compression_m: The largest felt compression on the grid [m].
+        felt: The felt (the peak pressure is its law at the interpolated peak compression).
+        grid: The grid parameter x_j per pad, (P, G): peak compression top x_j^2.
     """
 
     normal_force_N: np.ndarray
@@ -44,6 +46,8 @@ class PatchTable:
     width_m: np.ndarray
     torsional_stiffness_Nm_per_rad: np.ndarray
     top_compression_m: float
+    felt: Felt
+    grid: np.ndarray
 
     @classmethod
     def build(
@@ -90,6 +94,8 @@ class PatchTable:
             width_m=r.width_m.reshape(shape),
             torsional_stiffness_Nm_per_rad=r.torsional_stiffness_Nm_per_rad.reshape(shape),
             top_compression_m=top,
+            felt=felt,
+            grid=np.broadcast_to(x, shape).copy(),
         )
 
     def __post_init__(self):
@@ -130,12 +136,18 @@ class PatchTable:
         return PatchPoint(
             torsion_length_m=self._interp(normal_force_N, self.torsion_length_m),
             centre_of_pressure_m=self._interp(normal_force_N, self.centre_of_pressure_m),
-            peak_pressure_Pa=self._interp(normal_force_N, self.peak_pressure_Pa),
+            peak_pressure_Pa=self.peak_pressure(normal_force_N),
             width_m=self._interp(normal_force_N, self.width_m),
             torsional_stiffness_Nm_per_rad=self._interp(
                 normal_force_N, self.torsional_stiffness_Nm_per_rad
             ),
         )
+
+    def peak_pressure(self, normal_force_N) -> np.ndarray:
+        """Peak skin pressure at f_n [Pa], (P,): the felt's law at the peak compression
+        top x^2, x interpolated (x is nearly linear in f_n^(1/3), the pressure is not)."""
+        x = self._interp(normal_force_N, self.grid)
+        return self.felt.pressure(self.top_compression_m * x * x)
 
     def torsion_length(self, normal_force_N) -> np.ndarray:
         """e(f_n) [m], (P,): the soft-finger ellipse's length."""

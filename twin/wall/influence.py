@@ -108,9 +108,23 @@ def clear_cache() -> None:
     _CACHE.clear()
 
 
-def cache_key(layout: Layout, wall: Wall, footprints, method: str, resolution: tuple) -> tuple:
-    """The hashable key of one influence computation."""
+def cache_key(layout: Layout, wall: Wall, footprint, method: str = "series",
+              modes: tuple[int, int] = (200, 200), ring_points: int = 360,
+              fe_elements: int = 192) -> tuple:
+    """The hashable key of one influence computation (arguments as :func:`wall_influence`)."""
+    footprints = _footprints(layout, footprint)
+    resolution = (tuple(modes), ring_points) if method == "series" else (fe_elements, ring_points)
     return (layout.key(), wall.key(), tuple(f.key() for f in footprints), method, resolution)
+
+
+def cached(key: tuple) -> WallInfluence | None:
+    """The in-memory cache's entry for a key, or None."""
+    return _CACHE.get(key)
+
+
+def remember(key: tuple, result: WallInfluence) -> None:
+    """Put a result in the in-memory cache."""
+    _CACHE[key] = result
 
 
 def _footprints(layout: Layout, footprint) -> tuple[Footprint, ...]:
@@ -149,8 +163,7 @@ def wall_influence(
         cache: Look up and store in the in-memory cache.
     """
     footprints = _footprints(layout, footprint)
-    resolution = (tuple(modes), ring_points) if method == "series" else (fe_elements, ring_points)
-    key = cache_key(layout, wall, footprints, method, resolution)
+    key = cache_key(layout, wall, footprints, method, modes, ring_points, fe_elements)
     if cache and key in _CACHE:
         return _CACHE[key]
     if method == "series":
