@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-import twin.contact as contact
+from twin import contact
 from twin.contact import models
 from twin.contact.felt import Felt
 from twin.contact.patch import (
@@ -127,7 +127,7 @@ def test_tilted_flat_pad_centre_of_pressure():
     # each station u is a strip of half-width sqrt(2R (d - beta u)): q(u) ~ (d - beta u)^(3/2)
     force, beta = 9009.0, 0.003
     c = 1 / (2 * R)
-    x = lambda dd: (dd - beta * 0.08, dd + beta * 0.08)  # noqa: E731
+    x = lambda dd: (dd - beta * 0.08, dd + beta * 0.08)
 
     def total(dd):
         x1, x2 = x(dd)
