@@ -192,6 +192,33 @@ class Footprint:
         return cls(length_m, min(half_width_m, 0.5 * pad_width_m), 1.0 / half_width_m**2,
                    offset_m)
 
+    @classmethod
+    def from_patch(cls, patch, index: int, pad_width_m: float, part_radius_m: float,
+                   pad_radius_m: float | None = None, adapt_rad: float = 0.0) -> Footprint:
+        """The footprint of pad ``index`` of an untilted :class:`~twin.contact.patch.PatchResult`.
+
+        Its pressure k (d + alpha s - c s^2) is the parabola of vertex s_v = alpha / 2c and
+        half-width a = sqrt(d_v / c) (d_v the compression at the vertex): exact while the strip
+        lies inside the pad, or is clipped symmetrically (s_v = 0); clipped on one side it is
+        spread uniformly over the contact's extent (an approximation); a conforming pad
+        (c <= 0) uniformly over the contact.
+        """
+        c = 0.5 * (1.0 / part_radius_m - (0.0 if pad_radius_m is None else 1.0 / pad_radius_m))
+        length = float(patch.length_m[index])
+        hw = 0.5 * pad_width_m
+        if c <= 0.0:
+            return cls(length, 0.5 * float(patch.width_m[index]), 0.0,
+                       float(patch.centre_of_pressure_m[index, 1]))
+        d = float(patch.approach_m[index])
+        vertex = adapt_rad / (2.0 * c)
+        half = float(np.sqrt(max(d + adapt_rad * vertex - c * vertex**2, 0.0) / c))
+        lo, hi = max(vertex - half, -hw), min(vertex + half, hw)
+        if lo == vertex - half and hi == vertex + half:
+            return cls(length, half, 1.0 / half**2, vertex)
+        if vertex == 0.0:
+            return cls(length, hw, 1.0 / half**2, 0.0)
+        return cls(length, 0.5 * (hi - lo), 0.0, 0.5 * (hi + lo))
+
     def _amplitude(self) -> float:
         """A such that the circumferential profile integrates to 1."""
         b = self.half_width_m
