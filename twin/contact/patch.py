@@ -377,7 +377,7 @@ def felt_patch(
     k0 = felt.foundation_modulus_Pa_per_m
     L, W = pad.length_m, pad.width_m
 
-    # Newton on d from a start to the right of the root where possible (f_n(d) is convex)
+    # Newton on d, from the centred strip's closed form (exact without tilts) or the full pad
     full = geo.g_max + force / (k0 * L * W)  # f_n(full) >= f_n for any stiffening law
     with np.errstate(divide="ignore", invalid="ignore"):
         strip = geo.g_min + c * np.cbrt(3.0 * force / (4.0 * L * k0 * np.where(c > 0, c, 1.0)))**2
@@ -392,7 +392,11 @@ def felt_patch(
         done = np.abs(residual) <= tolerance * np.maximum(force, _TINY)
         if np.all(done | ~loaded):
             break
-        step = np.where(slope > 0, residual / np.where(slope > 0, slope, 1.0), 0.0)
+        # Newton on f_n^(2/3), nearly linear in d where the patch is a strip (f_n grows as
+        # (d - g_min)^(3/2) there): fewer steps than on f_n itself
+        ratio = np.where(value > 0, force / np.where(value > 0, value, 1.0), 1.0)
+        step = np.where(slope > 0, 1.5 * value * (1.0 - np.cbrt(ratio) ** 2)
+                        / np.where(slope > 0, slope, 1.0), 0.0)
         # no slope: not touching yet; go to first touch plus a little
         d_new = np.where(slope > 0, d - step, geo.g_min + 1e-3 * (full - geo.g_min))
         d = np.where(loaded & ~done, np.maximum(d_new, geo.g_min), d)
