@@ -1,0 +1,149 @@
+"""Print every number of docs/contact.md from runs: ``python -m twin.wall.checks [--fe]``.
+
+Each line names the check, the model's value and the closed form or second method it is held
+against (the tests in tests/test_contact_patch.py and tests/test_wall_*.py assert the same).
+``--fe`` adds the finite-element comparison on the 15 t part (about 10 s).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+from ..contact.felt import Felt
+from ..contact.patch import Pad, felt_patch, max_normal_force_N
+from .influence import wall_influence
+from .parameters import Footprint, Layout, Wall
+from .ring import Ring, equal_loads_deflection, ring_response
+from .shell import ShellSeries
+
+PAPER_ANGLES_DEG = (36.869897645844021, 216.86989764584402, 72.474431626277138,
+                    252.47443162627714, 107.52556837372286, 287.52556837372286,
+                    143.13010235415598, 323.13010235415598)
+# the paper-15t optimum (twin.solve), per clamp in the wall basis (inward, e_theta, +X0) [N]
+PAPER_FORCES_N = 1e3 * np.array([
+    [3.111, -0.634, 0.866], [17.024, 1.556, 6.518], [62.595, -24.368, 4.230],
+    [4.061, 0.143, 1.522], [52.463, 11.383, -17.082], [2.869, -0.028, 1.054],
+    [48.496, 14.944, 12.007], [2.489, -0.139, 0.885]])
+ALUMINIUM = {"youngs_modulus_Pa": 72.4e9, "poisson_ratio": 0.33}  # 2219-T87, MMPDS
+YIELD_PA = 393e6  # 2219-T87 tensile yield, MMPDS (A-basis, plate)
+
+
+def patch_lines() -> list[str]:
+    out = []
+    k = Felt().foundation_modulus_Pa_per_m
+    r = felt_patch([9009.0, 62595.0], 0.7)
+    for i, f in enumerate((9009.0, 62595.0)):
+        a = (3 * 0.7 * f / (2 * 0.160 * k)) ** (1 / 3)
+        out.append(
+            f"patch {f / 1e3:.3f} kN, flat 160 x 125 mm pad, E 10 MPa over 5 mm, R 0.7 m: width "
+            f"{1e3 * r.width_m[i]:.2f} mm (closed form 2a = {2e3 * a:.2f} mm), peak "
+            f"{r.peak_pressure_Pa[i] / 1e6:.3f} MPa (k a^2 / 2R = {k * a * a / 1.4 / 1e6:.3f}), "
+            f"compression {1e3 * r.max_compression_m[i]:.3f} mm, mean pressure "
+            f"{r.mean_pressure_Pa[i] / 1e6:.3f} MPa, e {1e3 * r.torsion_length_m[i]:.2f} mm, "
+            f"torsional stiffness {r.torsional_stiffness_Nm_per_rad[i]:.0f} N m/rad"
+        )
+    f_strip = 2 * 0.160 * k * 0.0625**3 / (3 * 0.7)
+    out.append(f"patch: the strip reaches the pad's sides (a = W/2) at {f_strip / 1e3:.2f} kN")
+    for p in (1.4e6, 5.0e6):
+        out.append(f"patch: largest f_n at a {p / 1e6:g} MPa peak (flat pad): "
+                   f"{max_normal_force_N(p, 0.7)[0] / 1e3:.2f} kN")
+    conf = felt_patch(20000.0, 0.7, Pad(radius_m=0.7))
+    A, B = 0.080, 0.0625
+    d = math.hypot(A, B)
+    e = (2 * A * B * d + A**3 * math.log((B + d) / A) + B**3 * math.log((A + d) / B)) / (6 * A * B)
+    out.append(f"patch: conforming pad, uniform rectangle: e {1e3 * conf.torsion_length_m[0]:.4f} "
+               f"mm (closed form {1e3 * e:.4f} mm)")
+    for alpha in (0.01, 0.04):
+        t = felt_patch(9009.0, 0.7, adapt_rad=alpha)
+        out.append(f"patch: adapt {alpha} rad moves the centre of pressure "
+                   f"{1e3 * t.centre_of_pressure_m[0, 1]:.3f} mm (alpha R = {700 * alpha:.3f} mm)")
+    return out
+
+
+def ring_lines() -> list[str]:
+    ring = Ring(0.7, 2.0e4, 1.0e18)
+    unit = 0.7**3 / 2.0e4
+    r = ring_response(ring, [0.0, np.pi], [1.0, 1.0], [0.0, 0.0], [0.0, np.pi / 2, np.pi])
+    eight = ring_response(ring, np.pi / 4 * np.arange(8), np.ones(8), np.zeros(8), [0.0])
+    pinched = -(r.radial_m[0] + r.radial_m[2]) / unit
+    return [
+        (f"ring: pinched diameter change {pinched:.6f} P R^3/EI "
+         f"(pi/4 - 2/pi = {np.pi / 4 - 2 / np.pi:.6f}; the issue's 0.14868)"),
+        (f"ring: 8 loads, deflection under each {-eight.radial_m[0] / unit:.4e} P R^3/EI "
+         f"(Castigliano {equal_loads_deflection(8):.4e}; the issue's 6.92e-4); pinched / 8 = "
+         f"{r.radial_m[0] / eight.radial_m[0]:.1f}"),
+    ]
+
+
+def _line_loads(series, angles):
+    L = series.wall.length_m
+    fp = Footprint(length_m=L, half_width_m=1e-5)
+    return sum(series.amplitudes(series.load_coefficients(0.0, a, fp))[0] * L for a in angles)
+
+
+def shell_lines() -> list[str]:
+    out = []
+    for L, angles, name, modes in ((4.0, np.pi / 4 * np.arange(8), "8 line loads", 200),
+                                   (80.0, np.array([0.0, np.pi]), "pinched", 400)):
+        wall = Wall(1.0, L, 0.02, 70e9, 0.3)
+        series = ShellSeries.build(wall, modes, 64)
+        w = series.displacements(_line_loads(series, angles), [0.0], [0.0])[0, 2]
+        ring = Ring(1.0, wall.bending_rigidity_Nm, wall.membrane_rigidity_N_per_m)
+        w_ring = ring_response(ring, angles, np.ones(len(angles)), np.zeros(len(angles)),
+                               [0.0]).radial_m[0]
+        out.append(f"shell series vs ring, {name}, R 1 m, h 20 mm, L {L:g} m: under a load "
+                   f"{w:.4e} m vs {w_ring:.4e} m ({100 * (w / w_ring - 1):+.2f} %)")
+    return out
+
+
+def wall_lines(fe: bool) -> list[str]:
+    out = []
+    layout = Layout.ring(PAPER_ANGLES_DEG)
+    for h in (0.010, 0.012, 0.015, 0.020):
+        wall = Wall(0.7, 4.0, h, **ALUMINIUM)
+        inf = wall_influence(layout, wall)
+        vm = inf.von_mises(PAPER_FORCES_N)
+        out.append(
+            f"15 t part, aluminium wall h {1e3 * h:g} mm: peak |w| "
+            f"{1e3 * np.max(np.abs(inf.radial_displacement(PAPER_FORCES_N))):.2f} mm, peak "
+            f"distortion {1e3 * np.max(np.abs(inf.distortion(PAPER_FORCES_N))):.2f} mm, peak von "
+            f"Mises {vm.max() / 1e6:.0f} MPa (pad {int(np.argmax(vm.max(axis=1))) + 1}); 2/3 "
+            f"of yield {2 / 3 * YIELD_PA / 1e6:.0f} MPa"
+        )
+    wall = Wall(0.7, 4.0, 0.015, **ALUMINIUM)
+    series = wall_influence(layout, wall)
+    strip = tuple(
+        Footprint.from_patch(felt_patch(f, 0.7), 0, 0.125, 0.7) for f in PAPER_FORCES_N[:, 0]
+    )
+    narrow = wall_influence(layout, wall, strip)
+    for name, inf in (("uniform pad", series), ("Winkler strips", narrow)):
+        out.append(f"15 t, h 15 mm, footprint {name}: w under clamp 3 "
+                   f"{1e3 * inf.radial_displacement(PAPER_FORCES_N)[2]:.3f} mm, von Mises "
+                   f"{inf.von_mises(PAPER_FORCES_N)[2].max() / 1e6:.1f} MPa")
+    if fe:
+        other = wall_influence(layout, wall, method="fe", fe_elements=160)
+        for label, a, b in (
+            ("w", series.radial_displacement(PAPER_FORCES_N),
+             other.radial_displacement(PAPER_FORCES_N)),
+            ("distortion", series.distortion(PAPER_FORCES_N), other.distortion(PAPER_FORCES_N)),
+            ("von Mises", series.von_mises(PAPER_FORCES_N).max(axis=1),
+             other.von_mises(PAPER_FORCES_N).max(axis=1)),
+        ):
+            out.append(f"15 t, h 15 mm, FE (160 around) vs series, {label}: largest difference "
+                       f"{100 * np.max(np.abs(a - b)) / np.max(np.abs(a)):.2f} % of the largest")
+    return out
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--fe", action="store_true", help="add the FE comparison (~10 s)")
+    args = parser.parse_args(argv)
+    for line in patch_lines() + ring_lines() + shell_lines() + wall_lines(args.fe):
+        print(line)
+
+
+if __name__ == "__main__":
+    main()
