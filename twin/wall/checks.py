@@ -63,6 +63,24 @@ def patch_lines() -> list[str]:
     return out
 
 
+def patch_table() -> list[str]:
+    """The patch against the normal force (flat default pad on R = 0.7 m, linear felt)."""
+    forces = np.array([1e3, 3e3, 9.009e3, 30e3, 62.595e3, 90e3])
+    r = felt_patch(forces, 0.7)
+    rows = [("| f_n [kN] | width [mm] | area [cm^2] | peak [MPa] | f_n / pad area [MPa] | "
+            "centre / (f_n / pad area) | e [mm] | compression [mm] |"),
+            "|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for i, f in enumerate(forces):
+        nominal = f / (0.160 * 0.125)
+        rows.append(
+            f"| {f / 1e3:.3f} | {1e3 * r.width_m[i]:.1f} | {1e4 * r.area_m2[i]:.1f} | "
+            f"{r.peak_pressure_Pa[i] / 1e6:.3f} | {nominal / 1e6:.3f} | "
+            f"{Felt().pressure(r.centre_compression_m[i]) / nominal:.2f} | "
+            f"{1e3 * r.torsion_length_m[i]:.1f} | {1e3 * r.max_compression_m[i]:.3f} |"
+        )
+    return rows
+
+
 def ring_lines() -> list[str]:
     ring = Ring(0.7, 2.0e4, 1.0e18)
     unit = 0.7**3 / 2.0e4
@@ -141,7 +159,8 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--fe", action="store_true", help="add the FE comparison (~10 s)")
     args = parser.parse_args(argv)
-    for line in patch_lines() + ring_lines() + shell_lines() + wall_lines(args.fe):
+    for line in (patch_lines() + patch_table() + ring_lines() + shell_lines()
+                 + wall_lines(args.fe)):
         print(line)
 
 
