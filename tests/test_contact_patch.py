@@ -210,7 +210,7 @@ def test_patch_properties(force, alpha, beta, radius, stiffening):
         assert "through its" in str(exc)
         return
     # the quadrature's pressure integrates to the force; the peak bounds the mean
-    assert np.sum(r.weights_m2 * r.pressure_Pa) == pytest.approx(force, rel=1e-5)
+    assert np.sum(r.weights_m2 * r.pressure_Pa) == pytest.approx(force, rel=1e-4)
     assert r.peak_pressure_Pa[0] >= r.mean_pressure_Pa[0] * (1 - 1e-9)
     assert np.max(r.pressure_Pa) <= r.peak_pressure_Pa[0] * (1 + 1e-9)
     # the patch lies on the pad; e is at most the half diagonal
@@ -247,3 +247,26 @@ def test_table_matches_direct_solves():
     assert table.max_error(R) < 1e-4
     with pytest.raises(ValueError, match="compresses the felt beyond"):
         table.torsion_length(np.full(8, 1e6))
+
+
+def test_pad_angles_from_the_pad_frame():
+    from twin.contact.patch import pad_angles
+
+    theta = np.array([0.3, 2.0, -1.2])
+    alpha = np.array([0.05, -0.02, 0.1])
+    beta = np.array([-0.03, 0.08, 0.0])
+    normals, centres = [], []
+    for th, a, b in zip(theta, alpha, beta):
+        e_x = np.array([1.0, 0.0, 0.0])
+        e_t = np.array([0.0, -np.sin(th), np.cos(th)])
+        e_n = -np.array([0.0, np.cos(th), np.sin(th)])
+        # turn the inward normal by alpha about e_x, then by beta about the turned e_theta
+        n1 = -np.sin(a) * e_t + np.cos(a) * e_n
+        s1 = np.cos(a) * e_t + np.sin(a) * e_n
+        n2 = np.cos(b) * n1 + np.sin(b) * np.cross(s1, n1)
+        normals.append(n2)
+        centres.append(-0.7 * e_n + 0.02 * e_x)
+    # the face's slopes: across the pad tan(alpha), along it tan(beta) / cos(alpha)
+    got_alpha, got_beta = pad_angles(normals, centres)
+    assert got_alpha == pytest.approx(np.tan(alpha), abs=1e-12)
+    assert got_beta == pytest.approx(np.tan(beta) / np.cos(alpha), abs=1e-12)

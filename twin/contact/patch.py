@@ -342,7 +342,7 @@ def felt_patch(
     adapt_rad=0.0,
     tilt_rad=0.0,
     *,
-    nodes_u: int = 6,
+    nodes_u: int = 8,
     nodes_s: int | None = None,
     tolerance: float = 1e-12,
     max_iterations: int = 60,
@@ -561,7 +561,7 @@ def _setup(part_radius_m, pad, felt, adapt_rad, tilt_rad, nodes_u, nodes_s, *fir
 
 def felt_patch_at_approach(
     approach_m, part_radius_m, pad: Pad | None = None, felt: Felt | None = None,
-    adapt_rad=0.0, tilt_rad=0.0, *, nodes_u: int = 6, nodes_s: int | None = None,
+    adapt_rad=0.0, tilt_rad=0.0, *, nodes_u: int = 8, nodes_s: int | None = None,
 ) -> PatchResult:
     """The patch at a given approach d (the compression on the pad centre's normal) instead of
     a force: no iteration. Arguments as :func:`felt_patch`; approach_m (P,) or scalar [m]."""
@@ -576,7 +576,7 @@ def felt_patch_at_approach(
 
 def max_normal_force_N(
     allowable_pressure_Pa, part_radius_m, pad: Pad | None = None, felt: Felt | None = None,
-    adapt_rad=0.0, tilt_rad=0.0, *, nodes_u: int = 6, nodes_s: int | None = None,
+    adapt_rad=0.0, tilt_rad=0.0, *, nodes_u: int = 8, nodes_s: int | None = None,
 ) -> np.ndarray:
     r"""The largest normal force whose peak skin pressure is at most the allowable one [N], (P,).
 
@@ -620,3 +620,35 @@ def torsion_integral(nodes_m, weights_m2, pressure_Pa, centre_m) -> np.ndarray:
     """
     r = np.linalg.norm(nodes_m - np.asarray(centre_m)[..., None, :], axis=-1)
     return np.sum(weights_m2 * pressure_Pa * r, axis=-1)
+
+
+def pad_angles(pad_normals, pad_centres_m) -> tuple[np.ndarray, np.ndarray]:
+    r"""The adapt and tilt arguments (alpha, beta) of :func:`felt_patch` for pads in any pose.
+
+    The local frame at the foot of a pad centre c is (u, s, n) = (e_x, e_theta, -e_r) at its
+    angle :math:`\theta_f = \mathrm{atan2}(c_z, c_y)` about X0. The pad's face, a plane through
+    its centre with the inward unit normal :math:`(n_u, n_s, n_n)` in that frame, lies at
+    :math:`\zeta = \alpha s - \beta u` with the slopes
+
+    .. math::  \alpha = -n_s / n_n, \qquad \beta = n_u / n_n,
+
+    exactly the linear terms of the compression :math:`\delta = d + \alpha s - \beta u - c s^2`
+    (for one rotation they are tan alpha and tan beta: the angles to first order).
+
+    Args:
+        pad_normals: The pads' inward unit normals (the pad-face frame's z axis), object frame,
+            (P, 3).
+        pad_centres_m: The pad-face centres, object frame, (P, 3) [m].
+
+    Returns:
+        alpha, beta: (P,), the arguments ``adapt_rad`` and ``tilt_rad`` of :func:`felt_patch`.
+    """
+    n = np.atleast_2d(np.asarray(pad_normals, dtype=float))
+    c = np.atleast_2d(np.asarray(pad_centres_m, dtype=float))
+    theta = np.arctan2(c[:, 2], c[:, 1])
+    e_t = np.stack([np.zeros_like(theta), -np.sin(theta), np.cos(theta)], axis=-1)
+    e_n = -np.stack([np.zeros_like(theta), np.cos(theta), np.sin(theta)], axis=-1)
+    n_u, n_s, n_n = n[:, 0], np.sum(n * e_t, axis=1), np.sum(n * e_n, axis=1)
+    if np.any(n_n <= 0):
+        raise ValueError("pad_angles: a pad's normal does not point into the part")
+    return -n_s / n_n, n_u / n_n

@@ -71,7 +71,7 @@ class PatchTable:
                 thickness (beyond its allowed compression, so a look-up past it is still
                 answered; the allowed compression is a limit for the caller to check).
         """
-        pad, felt, geo, _ = _setup(part_radius_m, pad, felt, adapt_rad, tilt_rad, 6, 4)
+        pad, felt, geo, _ = _setup(part_radius_m, pad, felt, adapt_rad, tilt_rad, 8, None)
         top = 0.95 * felt.thickness_m if top_compression_m is None else top_compression_m
         if not 0 < top < felt.thickness_m:
             raise ValueError(
