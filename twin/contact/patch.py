@@ -354,9 +354,11 @@ def felt_patch(
         part_radius_m: The part's local radius R under each pad, (P,) or scalar [m].
         pad: The pad plate (default 160 x 125 mm, flat).
         felt: The felt layer (default E = 10 MPa, t = 5 mm, linear).
-        adapt_rad: alpha, the pad's rotation about u (X0) relative to the part's tangent plane,
-            (P,) or scalar [rad].
-        tilt_rad: beta, its rotation about s (circumferential), (P,) or scalar [rad].
+        adapt_rad: alpha, the pad's turn about u (X0) relative to the part's tangent plane,
+            (P,) or scalar [rad]: the face's slope across the pad (the angle to first order;
+            :func:`pad_angles` gives it from a pad's pose).
+        tilt_rad: beta, its turn about s (circumferential), (P,) or scalar [rad]: the face's
+            slope along the pad.
         nodes_u, nodes_s: Gauss nodes per piece along u and s; nodes_s None: 2 for the linear
             felt (exact: the integrand is quadratic in s), 10 for a stiffening one.
         tolerance: Relative tolerance on f_n.
