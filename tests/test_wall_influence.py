@@ -74,12 +74,21 @@ def test_disk_cache_round_trip(tmp_path):
     assert load_wall_influence(LAYOUT, WALL, directory=tmp_path, modes=(81, 80)) is None
 
 
-def test_frames_are_not_modelled_yet():
+def test_frames_stiffen_and_are_refused_by_the_fe():
     from twin.wall import Frame
 
-    framed = Wall(0.7, 4.0, 0.015, 72.4e9, 0.33, frames=(Frame(0.5, 1e-3, 1e-6),))
+    framed = Wall(0.7, 4.0, 0.015, 72.4e9, 0.33, frames=(Frame(0.0, 2e-3, 2e-6),))
+    bare = wall_influence(LAYOUT, WALL, modes=MODES)
+    stiff = wall_influence(LAYOUT, framed, modes=MODES)
+    # a frame under the first ring of pads: the distortion there shrinks, the other ring's less
+    d_bare = np.abs(np.diagonal(bare.distortion_m_per_N[:, :, 0]))
+    d_stiff = np.abs(np.diagonal(stiff.distortion_m_per_N[:, :, 0]))
+    assert np.all(d_stiff[:2] < 0.8 * d_bare[:2])
+    assert np.all(d_stiff < d_bare)
+    assert np.all(d_stiff[2:] > d_stiff[:2].max())
+    pytest.importorskip("pyfe3d")
     with pytest.raises(NotImplementedError, match="frames"):
-        wall_influence(LAYOUT, framed, modes=MODES)
+        wall_influence(LAYOUT, framed, method="fe", fe_elements=32)
     with pytest.raises(ValueError, match="outside the part"):
         Wall(0.7, 4.0, 0.015, 72.4e9, 0.33, frames=(Frame(2.5, 1e-3, 1e-6),))
 

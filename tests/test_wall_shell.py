@@ -81,6 +81,29 @@ def test_uniform_pressure_is_the_membrane_hoop():
     assert abs(sigma[:, 0].mean()) < 1e-4 * p * 0.7 / 0.01
 
 
+def test_closely_spaced_frames_are_a_smeared_ring():
+    # frames every 0.1 m on the short tube of the ring-limit test, each with E I_f / spacing = D
+    # and E A_f / spacing = C / 2: under 8 line loads the framed tube is the ring of EI = 2 D,
+    # EA = 1.5 C (the frames' coupling per harmonic, twin.wall.shell._frame_operators), at a
+    # frame and midway between two; without the frames it is twice as soft
+    from twin.wall.parameters import Frame
+
+    E, nu, h, spacing = 70e9, 0.3, 0.02, 0.1
+    D = E * h**3 / (12 * (1 - nu * nu))
+    C = E * h / (1 - nu * nu)
+    stations = np.arange(-1.8, 1.8 + 1e-9, spacing)
+    frames = tuple(Frame(float(x), 0.5 * C * spacing / E, D * spacing / E) for x in stations)
+    wall = Wall(1.0, 4.0, h, E, nu, frames=frames)
+    series = ShellSeries.build(wall, axial_modes=200, circumferential_modes=64)
+    angles = np.pi / 4 * np.arange(8)
+    amp = line_loads(series, angles)
+    along = np.linspace(0.0, spacing, 5)
+    w = series.displacements(amp, along, np.zeros(5))[:, 2]
+    smeared = Ring(1.0, 2 * D, 1.5 * C)
+    w_ring = ring_response(smeared, angles, np.ones(8), np.zeros(8), [0.0]).radial_m[0]
+    assert w == pytest.approx(np.full(5, w_ring), rel=0.02)
+
+
 def test_rigid_motions_have_no_strain():
     # Flügge's kinematics: the translation (W, V) = (1, -1) at n = 1, lambda = 0, and the
     # rotation about the axis (V at n = 0) strain nothing at any depth

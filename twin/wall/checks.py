@@ -117,6 +117,25 @@ def shell_lines() -> list[str]:
     return out
 
 
+def frame_lines() -> list[str]:
+    """Frames every 0.1 m with E I_f / spacing = D, E A_f / spacing = C / 2: a smeared ring."""
+    from .parameters import Frame
+
+    E, nu, h, spacing = 70e9, 0.3, 0.02, 0.1
+    D = E * h**3 / (12 * (1 - nu * nu))
+    C = E * h / (1 - nu * nu)
+    frames = tuple(Frame(float(x), 0.5 * C * spacing / E, D * spacing / E)
+                   for x in np.arange(-1.8, 1.8 + 1e-9, spacing))
+    series = ShellSeries.build(Wall(1.0, 4.0, h, E, nu, frames=frames), 200, 64)
+    angles = np.pi / 4 * np.arange(8)
+    w = series.displacements(_line_loads(series, angles), [0.0, 0.05], [0.0, 0.0])[:, 2]
+    smeared = ring_response(Ring(1.0, 2 * D, 1.5 * C), angles, np.ones(8), np.zeros(8),
+                            [0.0]).radial_m[0]
+    return [(f"frames every 0.1 m (37) on the short tube, 8 line loads: at a frame "
+            f"{100 * (w[0] / smeared - 1):+.2f} %, midway {100 * (w[1] / smeared - 1):+.2f} % "
+            f"against the smeared ring (EI = 2 D, EA = 1.5 C)")]
+
+
 def wall_lines(fe: bool) -> list[str]:
     out = []
     layout = Layout.ring(PAPER_ANGLES_DEG)
@@ -159,7 +178,7 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--fe", action="store_true", help="add the FE comparison (~10 s)")
     args = parser.parse_args(argv)
-    for line in (patch_lines() + patch_table() + ring_lines() + shell_lines()
+    for line in (patch_lines() + patch_table() + ring_lines() + shell_lines() + frame_lines()
                  + wall_lines(args.fe)):
         print(line)
 

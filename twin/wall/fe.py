@@ -99,7 +99,10 @@ class ShellMesh:
         from pyfe3d.shellprop_utils import isotropic_plate
 
         if wall.frames:
-            raise NotImplementedError("wall.frames: ring frames are not in the FE model yet")
+            raise NotImplementedError(
+                "wall.frames: ring frames are in the shell series (method='series') but not yet "
+                "in the FE model"
+            )
         R, L = wall.radius_m, wall.length_m
         T = int(circumferential_elements)
         theta = 2.0 * np.pi * np.arange(T) / T

@@ -71,6 +71,45 @@ THICKNESS_POINTS = 5
 R/h >= 10)."""
 
 
+def _frame_operators(wall: Wall, lam: np.ndarray, n: np.ndarray, flex: np.ndarray):
+    r"""The frames' coupling, per harmonic n and family.
+
+    A frame g at :math:`x_g` is a thin ring on the mid-surface (radius R, the wall's E, its
+    ``area_m2`` and ``inertia_m4``): for harmonic n its stiffness against line displacements
+    (W, V) is the ring's 2 x 2 :math:`K_g(n)` (:mod:`twin.wall.ring`), and it pushes the shell
+    with the line loads :math:`-K_g u_g` (eccentricity, torsion and axial stiffness of the frame
+    neglected). The shell's flexibility between frame stations for harmonic n is
+    :math:`\Phi_{gh} = \sum_m \sin\lambda_m x_g\, (2/L) \sin\lambda_m x_h\, F_{mn}` (F the modal
+    flexibility's (W, V) block), so the frames' displacements solve
+    :math:`(I + \Phi K) u = u_0` with :math:`u_0` the pads' alone.
+
+    Returns:
+        sines (G, M+1), K (N+1, 2G, 2G), (I + Phi K)^-1 (2 families, N+1, 2G, 2G).
+    """
+    R, L, E = wall.radius_m, wall.length_m, wall.youngs_modulus_Pa
+    x = np.array([f.axial_m for f in wall.frames]) + 0.5 * L
+    G = len(x)
+    S = np.sin(np.outer(x, lam))                                   # (G, M+1)
+    a = E * np.array([f.area_m2 for f in wall.frames]) / R**2
+    b = E * np.array([f.inertia_m4 for f in wall.frames]) / R**4
+    nn = n.astype(float)[:, None]
+    k11 = a + b * nn**4
+    k12 = a * nn + b * nn**3
+    k22 = (a + b) * nn**2
+    K = np.zeros((len(n), 2 * G, 2 * G))
+    idx = np.arange(G)
+    K[:, 2 * idx, 2 * idx] = k11
+    K[:, 2 * idx, 2 * idx + 1] = k12
+    K[:, 2 * idx + 1, 2 * idx] = k12
+    K[:, 2 * idx + 1, 2 * idx + 1] = k22
+    block = flex[..., [2, 1], :][..., [2, 1]]                     # (2, M+1, N+1, 2, 2): (W, V)
+    Phi = (2.0 / L) * np.einsum("gm,hm,fmnij->fngihj", S, S, block, optimize=True)
+    Phi = Phi.reshape(2, len(n), 2 * G, 2 * G)
+    eye = np.eye(2 * G)
+    solve = np.linalg.inv(eye + Phi @ K[None])
+    return S, K, solve
+
+
 def _plane_stress(E: float, nu: float) -> np.ndarray:
     return E / (1 - nu * nu) * np.array([[1.0, nu, 0.0], [nu, 1.0, 0.0], [0.0, 0.0, (1 - nu) / 2]])
 
@@ -109,15 +148,14 @@ class ShellSeries:
     axial_modes: int
     circumferential_modes: int
     flexibility: np.ndarray
+    frame_sines: np.ndarray | None = None
+    frame_stiffness: np.ndarray | None = None
+    frame_solve: np.ndarray | None = None
 
     @classmethod
     def build(cls, wall: Wall, axial_modes: int = 240, circumferential_modes: int = 240
               ) -> ShellSeries:
         """Assemble and invert every modal stiffness (vectorised; about 0.1 s for 240 x 240)."""
-        if wall.frames:
-            raise NotImplementedError(
-                "wall.frames: ring frames are not modelled by the shell series yet"
-            )
         R, L, h = wall.radius_m, wall.length_m, wall.thickness_m
         Q = _plane_stress(wall.youngs_modulus_Pa, wall.poisson_ratio)
         m = np.arange(axial_modes + 1)
@@ -144,7 +182,10 @@ class ShellSeries:
             Km = np.where(mask, K, 0.0) + np.where(~active[..., :, None], eye, 0.0)
             inv = np.linalg.inv(Km)
             flex[family] = R * np.where(mask, inv, 0.0)
-        return cls(wall, axial_modes, circumferential_modes, flex)
+        if not wall.frames:
+            return cls(wall, axial_modes, circumferential_modes, flex)
+        return cls(wall, axial_modes, circumferential_modes, flex,
+                   *_frame_operators(wall, lam, n, flex))
 
     # --- loads -------------------------------------------------------------------------------
 
@@ -188,11 +229,33 @@ class ShellSeries:
 
     def amplitudes(self, coefficients: np.ndarray) -> np.ndarray:
         """(U, V, W) per family and (m, n), (3, 2, M+1, N+1, 3) [m], of the three unit pad
-        forces whose coefficients :meth:`load_coefficients` gives."""
-        return np.stack([
+        forces whose coefficients :meth:`load_coefficients` gives (frames included)."""
+        amp = np.stack([
             self.flexibility[..., LOAD_COMPONENT[k]] * coefficients[k][..., None]
             for k in range(3)
         ])
+        if self.frame_solve is None:
+            return amp
+        return amp + self._frame_response(amp)
+
+    def _frame_response(self, amp: np.ndarray) -> np.ndarray:
+        """The amplitudes added by the frames' reactions to the pad-only amplitudes ``amp``
+        (..., 2, M+1, N+1, 3): the frames' ring displacements (W, V) per harmonic follow from
+        (I + Phi K) u = u0, their line loads are -K u (see :func:`_frame_operators`)."""
+        S = self.frame_sines                                   # (G, M+1)
+        G = S.shape[0]
+        # pad-only (W, V) at the frames, (..., 2, N+1, 2G): frame-major, (W, V) inside
+        u0 = np.einsum("gm,...fmnc->...fngc", S, amp[..., [2, 1]])
+        u0 = u0.reshape(u0.shape[:-2] + (2 * G,))
+        u = np.einsum("fnij,...fnj->...fni", self.frame_solve, u0)
+        q = -np.einsum("nij,...fnj->...fni", self.frame_stiffness, u)
+        q = q.reshape(q.shape[:-1] + (G, 2))                   # line loads (radial, tangential)
+        L = self.wall.length_m
+        # their coefficients: (2 / L) sin(lambda x_g) per unit line load, components (V, W)
+        P = np.zeros(amp.shape)
+        P[..., 2] = (2.0 / L) * np.einsum("gm,...fng->...fmn", S, q[..., 0])
+        P[..., 1] = (2.0 / L) * np.einsum("gm,...fng->...fmn", S, q[..., 1])
+        return np.einsum("fmnij,...fmnj->...fmni", self.flexibility, P)
 
     # --- outputs -----------------------------------------------------------------------------
 
