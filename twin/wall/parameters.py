@@ -33,6 +33,8 @@ class Frame:
         axial_m: Position along X0 [m] (object frame: 0 at the part's centre).
         area_m2: Cross-section area [m^2].
         inertia_m4: Second moment of area for in-plane (ovalising) bending [m^4].
+
+    The frame is of the wall's material (its E) and sits on the wall's mid-surface.
     """
 
     axial_m: float
@@ -57,7 +59,7 @@ class Wall:
         thickness_m: h [m] (``wall_thickness_m``).
         youngs_modulus_Pa: E [Pa].
         poisson_ratio: nu [-].
-        frames: Ring frames.
+        frames: Ring frames (the shell series models them; the FE model does not yet).
     """
 
     radius_m: float

@@ -47,6 +47,9 @@ supports.
 Loads are the pads' :class:`~twin.wall.parameters.Footprint`\ s, whose Fourier transforms are
 closed forms, so every coefficient is exact; the series is truncated at m <= M, n <= N.
 
+Ring frames (``wall.frames``) couple the axial modes of each harmonic through their ring
+stiffness (:func:`_frame_operators`): one small system per harmonic, solved once at build.
+
 Outputs: displacements (u, v, w) anywhere, and the membrane plus bending stresses
 :math:`\sigma_x, \sigma_\theta, \tau_{x\theta}` at the inner and outer surfaces
 (z = -h/2, +h/2) from the same strains.
