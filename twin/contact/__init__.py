@@ -8,6 +8,7 @@
   pressure, centre of pressure, torsional friction and the soft-finger length e.
 """
 
+from . import models
 from .models import (
     CONTACT_MODELS,
     ContactModel,
@@ -27,3 +28,12 @@ __all__ = [
     "description_matrices",
     "wrench_basis",
 ]
+
+
+def __getattr__(name: str):
+    """Any other name of the models (the module was twin/contact.py): one added there later is
+    importable from twin.contact too."""
+    try:
+        return getattr(models, name)
+    except AttributeError:
+        raise AttributeError(f"module 'twin.contact' has no attribute {name!r}") from None
