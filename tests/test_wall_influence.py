@@ -107,3 +107,17 @@ def test_footprint_of_a_patch_is_its_pressure(force, adapt):
                                                                  <= fp.half_width_m)
     assert force * profile[inside] / fp.length_m == pytest.approx(r.pressure_Pa[0][inside],
                                                                   rel=1e-9)
+
+
+def test_object_frame_forces():
+    from twin.wall import to_wall_basis, wall_basis
+
+    angles = np.radians([0.0, 90.0, 180.0, 270.0])
+    B = wall_basis(angles)
+    assert np.einsum("nij,nkj->nik", B, B) == pytest.approx(np.broadcast_to(np.eye(3), B.shape))
+    # a clamp at 90 deg (+Z0) pushing inward pushes along -Z0
+    assert to_wall_basis([[0.0, 0.0, -5.0]] * 4, angles)[1] == pytest.approx([5.0, 0.0, 0.0])
+    inf = wall_influence(LAYOUT, WALL, modes=MODES)
+    f_obj = np.array([[1e3, -2e3, 3e3], [0.0, 1e3, -4e3], [2e3, 2e3, 0.0], [-1e3, 0.0, 1e3]])
+    assert inf.object_frame_rows() @ f_obj.ravel() == pytest.approx(
+        inf.radial_displacement(to_wall_basis(f_obj, LAYOUT.angles_rad)), rel=1e-12)

@@ -14,7 +14,14 @@
 The numerical modules do no I/O; only :mod:`twin.wall.cache` reads and writes files.
 """
 
-from .influence import VON_MISES_FACTOR, WallInfluence, clear_cache, wall_influence
+from .influence import (
+    VON_MISES_FACTOR,
+    WallInfluence,
+    clear_cache,
+    to_wall_basis,
+    wall_basis,
+    wall_influence,
+)
 from .parameters import Footprint, Frame, Layout, Wall
 from .ring import Ring, RingResult, equal_loads_deflection, ring_response
 from .shell import ShellSeries
@@ -30,6 +37,8 @@ __all__ = [
     "Wall",
     "WallInfluence",
     "clear_cache",
+    "to_wall_basis",
+    "wall_basis",
     "equal_loads_deflection",
     "ring_response",
     "wall_influence",

@@ -94,10 +94,34 @@ class WallInfluence:
         """von Mises stress at both surfaces of every pad, (N, 2) [Pa]."""
         return np.linalg.norm(self.stress(forces_N) @ VON_MISES_FACTOR.T, axis=-1)
 
+    def object_frame_rows(self) -> np.ndarray:
+        """D for object-frame force vectors, (N pads, 3N) [m/N]: w = D_obj f_obj with f_obj the
+        clamps' force vectors on the part stacked (f_1x, f_1y, f_1z, f_2x, ...)."""
+        B = wall_basis(self.layout.angles_rad)
+        return np.einsum("pjk,jkl->pjl", self.radial_m_per_N, B).reshape(self.layout.count, -1)
+
     def ring(self, forces_N) -> np.ndarray:
         """Radial displacement around each station, (S, T) [m]."""
         return self.ring_radial_m_per_N.reshape(
             self.ring_radial_m_per_N.shape[:2] + (-1,)) @ np.asarray(forces_N, float).ravel()
+
+
+def wall_basis(angles_rad) -> np.ndarray:
+    """Rows (inward normal, e_theta, +X0) of each clamp's wall basis in the object frame,
+    (N, 3, 3): forces in the wall basis are ``wall_basis(angles) @ f`` for object-frame force
+    vectors f (N, 3), and D_object = D reshaped (N, N, 3) contracted with it."""
+    th = np.atleast_1d(np.asarray(angles_rad, float))
+    zero, one = np.zeros_like(th), np.ones_like(th)
+    return np.stack([
+        np.stack([zero, -np.cos(th), -np.sin(th)], axis=-1),
+        np.stack([zero, -np.sin(th), np.cos(th)], axis=-1),
+        np.stack([one, zero, zero], axis=-1),
+    ], axis=1)
+
+
+def to_wall_basis(forces_object_N, angles_rad) -> np.ndarray:
+    """Object-frame force vectors of the clamps on the part, (N, 3) [N], in the wall basis."""
+    return np.einsum("nij,nj->ni", wall_basis(angles_rad), np.asarray(forces_object_N, float))
 
 
 _CACHE: dict[tuple, WallInfluence] = {}
