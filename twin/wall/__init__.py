@@ -37,9 +37,9 @@ __all__ = [
     "Wall",
     "WallInfluence",
     "clear_cache",
-    "to_wall_basis",
-    "wall_basis",
     "equal_loads_deflection",
     "ring_response",
+    "to_wall_basis",
+    "wall_basis",
     "wall_influence",
 ]
