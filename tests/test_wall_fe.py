@@ -65,3 +65,24 @@ def test_paper_load_agrees(both):
     assert np.max(np.abs(ring_s - ring_f)) < 0.05 * np.max(np.abs(ring_s))
     # the wall's choice: the peak von Mises stays below 2/3 of 2219-T87's 393 MPa yield
     assert max(vm_s.max(), vm_f.max()) < 2 / 3 * 393e6
+
+
+def test_frames_agree():
+    # a 20 x 60 mm aluminium frame (60 mm radial) under the clamp ring: FE beams (pyfe3d BeamC
+    # on the shell's nodes) against the series' frame coupling. Deflections only: on the frame's
+    # line the stress of both models is that of a line reaction, resolved by neither
+    from twin.wall.parameters import Frame
+
+    layout = Layout.ring(ANGLES_DEG)
+    framed = Wall(radius_m=0.7, length_m=4.0, thickness_m=0.015, youngs_modulus_Pa=72.4e9,
+                  poisson_ratio=0.33, frames=(Frame(0.0, 1.2e-3, 0.02 * 0.06**3 / 12),))
+    series = wall_influence(layout, framed)
+    fe = wall_influence(layout, framed, method="fe", fe_elements=128)
+    bare = wall_influence(layout, WALL)
+    for field in ("radial_m_per_N", "distortion_m_per_N"):
+        a, b = getattr(series, field)[:, :, 0], getattr(fe, field)[:, :, 0]
+        assert np.max(np.abs(a - b)) < 0.05 * np.max(np.abs(a)), field
+    d_framed = np.abs(series.distortion(PAPER_FORCES_N))
+    assert np.max(np.abs(d_framed - np.abs(fe.distortion(PAPER_FORCES_N)))) < 0.05 * d_framed.max()
+    # the frame takes a third of the paper load's peak distortion away
+    assert d_framed.max() < 0.75 * np.abs(bare.distortion(PAPER_FORCES_N)).max()

@@ -74,7 +74,7 @@ def test_disk_cache_round_trip(tmp_path):
     assert load_wall_influence(LAYOUT, WALL, directory=tmp_path, modes=(81, 80)) is None
 
 
-def test_frames_stiffen_and_are_refused_by_the_fe():
+def test_a_frame_stiffens_its_ring():
     from twin.wall import Frame
 
     framed = Wall(0.7, 4.0, 0.015, 72.4e9, 0.33, frames=(Frame(0.0, 2e-3, 2e-6),))
@@ -86,9 +86,6 @@ def test_frames_stiffen_and_are_refused_by_the_fe():
     assert np.all(d_stiff[:2] < 0.8 * d_bare[:2])
     assert np.all(d_stiff < d_bare)
     assert np.all(d_stiff[2:] > d_stiff[:2].max())
-    pytest.importorskip("pyfe3d")
-    with pytest.raises(NotImplementedError, match="frames"):
-        wall_influence(LAYOUT, framed, method="fe", fe_elements=32)
     with pytest.raises(ValueError, match="outside the part"):
         Wall(0.7, 4.0, 0.015, 72.4e9, 0.33, frames=(Frame(2.5, 1e-3, 1e-6),))
 

@@ -171,7 +171,30 @@ def wall_lines(fe: bool) -> list[str]:
         ):
             out.append(f"15 t, h 15 mm, FE (160 around) vs series, {label}: largest difference "
                        f"{100 * np.max(np.abs(a - b)) / np.max(np.abs(a)):.2f} % of the largest")
+        from .parameters import Frame
+
+        framed = Wall(0.7, 4.0, 0.015, frames=(Frame(0.0, 1.2e-3, 0.02 * 0.06**3 / 12),),
+                      **ALUMINIUM)
+        fs = wall_influence(layout, framed)
+        ff = wall_influence(layout, framed, method="fe", fe_elements=128)
+        d_bare = np.max(np.abs(series.distortion(PAPER_FORCES_N)))
+        F = PAPER_FORCES_N
+        d_s = fs.distortion(F)
+        w_gap = _gap(fs.radial_displacement(F), ff.radial_displacement(F))
+        d_gap = _gap(d_s, ff.distortion(F))
+        vm_s, vm_f = fs.von_mises(F).max(axis=1), ff.von_mises(F).max(axis=1)
+        out.append(
+            f"15 t, h 15 mm, a 20 x 60 mm frame under the clamps: peak distortion "
+            f"{1e3 * np.max(np.abs(d_s)):.2f} mm (bare {1e3 * d_bare:.2f} mm); FE (128 around) "
+            f"vs series: w {100 * w_gap:.2f} %, distortion {100 * d_gap:.2f} %, von Mises on the "
+            f"frame line {100 * _gap(vm_s, vm_f):.1f} % of the largest (peak "
+            f"{vm_s.max() / 1e6:.0f} MPa series, {vm_f.max() / 1e6:.0f} MPa FE)"
+        )
     return out
+
+
+def _gap(a, b) -> float:
+    return float(np.max(np.abs(a - b)) / np.max(np.abs(a)))
 
 
 def main(argv=None) -> None:

@@ -35,10 +35,11 @@ from .parameters import Footprint, Wall
 
 
 def graded_stations(length_m: float, centres_m, fine_m: float, coarse_m: float,
-                    fine_half_width_m: float, growth: float = 1.25) -> np.ndarray:
+                    fine_half_width_m: float, growth: float = 1.25, required_m=()) -> np.ndarray:
     """Axial node positions on [0, L]: spacing ``fine_m`` within ``fine_half_width_m`` of each
     centre (positions from 0), growing by ``growth`` per element up to ``coarse_m`` away from
-    them. Sorted, unique, with both ends."""
+    them; every position of ``required_m`` is a node (its neighbours closer than a third of the
+    local spacing are dropped). Sorted, unique, with both ends."""
     xs = np.linspace(0.0, length_m, int(np.ceil(length_m / (0.25 * fine_m))) + 1)
     centres = np.atleast_1d(np.asarray(centres_m, float))
     dist = np.min(np.abs(xs[:, None] - centres[None, :]), axis=1)
@@ -52,7 +53,49 @@ def graded_stations(length_m: float, centres_m, fine_m: float, coarse_m: float,
     out = np.array(out)
     if len(out) > 2 and out[-1] - out[-2] < 0.3 * (out[-2] - out[-3]):
         out = np.delete(out, -2)
+    for x in np.atleast_1d(np.asarray(required_m, float)):
+        spacing = float(np.interp(x, xs, want))
+        out = np.union1d(out[(np.abs(out - x) >= spacing / 3) | (out == 0) | (out == length_m)],
+                         [x])
     return out
+
+
+def _frame_stiffness(wall: Wall, x, theta, node, flat, N):
+    """Ring frames as pyfe3d ``BeamC`` elements around their stations, sharing the shell's nodes
+    (on the mid-surface, as the series' frames): in-plane bending I_zz = ``inertia_m4`` with the
+    element's y axis radial, area ``area_m2``; out-of-plane bending and torsion nearly free (the
+    series neglects them)."""
+    from pyfe3d import DOF, INT, BeamC, BeamCData, BeamCProbe
+    from pyfe3d.beamprop import BeamProp
+
+    data, probe = BeamCData(), BeamCProbe()
+    size = data.KC0_SPARSE_SIZE
+    L, T = wall.length_m, len(theta)
+    beams = [(int(np.argmin(np.abs(x - (f.axial_m + 0.5 * L)))), f) for f in wall.frames]
+    rows = np.zeros(size * T * len(beams), dtype=INT)
+    cols = np.zeros_like(rows)
+    vals = np.zeros(len(rows))
+    k = 0
+    for i, frame in beams:
+        prop = BeamProp()
+        prop.A = frame.area_m2
+        prop.E = wall.youngs_modulus_Pa
+        prop.G = wall.youngs_modulus_Pa / (2.0 * (1.0 + wall.poisson_ratio))
+        prop.Izz = frame.inertia_m4
+        prop.Iyy = 1e-9 * frame.inertia_m4
+        prop.J = 1e-9 * frame.inertia_m4
+        for j in range(T):
+            a, b = int(node[i, j]), int(node[i, (j + 1) % T])
+            beam = BeamC(probe)
+            beam.n1, beam.n2 = a, b
+            beam.c1, beam.c2 = DOF * a, DOF * b
+            beam.init_k_KC0 = k * size
+            mid = 0.5 * (theta[j] + (theta[j] + 2.0 * np.pi / T))
+            beam.update_rotation_matrix(0.0, float(np.cos(mid)), float(np.sin(mid)), flat)
+            beam.update_probe_xe(flat)
+            beam.update_KC0(rows, cols, vals, prop)
+            k += 1
+    return coo_matrix((vals, (rows, cols)), shape=(N, N)).tocsc()
 
 
 @dataclass
@@ -98,11 +141,6 @@ class ShellMesh:
         from pyfe3d import DOF, INT, Quad4, Quad4Data, Quad4Probe
         from pyfe3d.shellprop_utils import isotropic_plate
 
-        if wall.frames:
-            raise NotImplementedError(
-                "wall.frames: ring frames are in the shell series (method='series') but not yet "
-                "in the FE model"
-            )
         R, L = wall.radius_m, wall.length_m
         T = int(circumferential_elements)
         theta = 2.0 * np.pi * np.arange(T) / T
@@ -110,7 +148,9 @@ class ShellMesh:
         fine = ds if fine_m is None else fine_m
         coarse = 8.0 * fine if coarse_m is None else coarse_m
         centres = np.asarray(axial_centres_m, float) + 0.5 * L
-        x = graded_stations(L, centres, fine, coarse, fine_half_width_m)
+        frame_x = np.array([f.axial_m for f in wall.frames]) + 0.5 * L
+        x = graded_stations(L, np.concatenate([centres, frame_x]), fine, coarse,
+                            fine_half_width_m, required_m=frame_x)
         X = len(x)
         xx, tt = np.meshgrid(x, theta, indexing="ij")
         coords = np.stack([xx, R * np.cos(tt), R * np.sin(tt)], axis=-1).reshape(-1, 3)
@@ -143,6 +183,8 @@ class ShellMesh:
             elements.append(quad)
         N = DOF * X * T
         K = coo_matrix((vals, (rows, cols)), shape=(N, N)).tocsc()
+        if wall.frames:
+            K = K + _frame_stiffness(wall, x, theta, node, flat, N)
         fixed = np.zeros(N, dtype=bool)
         ends = np.concatenate([node[0], node[-1]])
         fixed[DOF * ends + 1] = True
