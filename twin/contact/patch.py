@@ -469,7 +469,8 @@ def _evaluate(geo: _Geometry, felt: Felt, d, force, u, s, w, delta) -> PatchResu
         length = np.max(np.abs(step), axis=-1, keepdims=True)
         step = step * np.minimum(1.0, 0.05 * scale / np.maximum(length, _TINY))
         centre = centre + step
-        if np.max(length) <= 1e-9 * scale:
+        # the torsion integral is stationary at the median: a micrometre is plenty
+        if np.max(length) <= 1e-6 * scale:
             break
     moved = np.max(np.abs(centre - cop), axis=-1)
     if np.any(moved > 1e-7 * scale):
