@@ -238,7 +238,7 @@ def _roots(c, alpha, h, half_width):
     real = disc >= 0.0
     root = np.sqrt(np.where(real, disc, 0.0))
     q = 0.5 * (alpha + np.where(alpha >= 0.0, root, -root))
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         r1 = np.where(real, q / c, np.nan)
         r2 = np.where(real, -h / q, np.nan)
     r1 = np.clip(np.where(np.isnan(r1), -half_width, r1), -half_width, half_width)
@@ -295,7 +295,8 @@ class _Geometry:
             )
             safe_beta = np.where(beta != 0.0, beta, 1.0)
             for h in h_events:
-                u_e = np.where((beta != 0.0) & np.isfinite(h), (d - h) / safe_beta, -hL)
+                with np.errstate(over="ignore", invalid="ignore"):  # a tiny beta: far away
+                    u_e = np.where((beta != 0.0) & np.isfinite(h), (d - h) / safe_beta, -hL)
                 parts.append(np.clip(u_e, -hL, hL))
         return np.sort(np.stack(parts, axis=-1), axis=-1)
 
@@ -450,8 +451,15 @@ def _evaluate(geo: _Geometry, felt: Felt, d, force, u, s, w, delta) -> PatchResu
                 flat_wt * flat_p)
 
     flat_u, flat_s, flat_wt, flat_p, flat_w = split_quadrature(centre)
+
+    def torsion(at):
+        return np.sum(flat_w * np.hypot(flat_u - at[:, :1], flat_s - at[:, 1:]), axis=1)
+
+    best = torsion(centre)
     for _ in range(12):
-        # Newton on M(c) = sum w |r - c|: gradient -sum w n, Hessian sum w (I - n n^T) / |r - c|
+        # Newton on M(c) = sum w |r - c| (convex): gradient -sum w n, Hessian
+        # sum w (I - n n^T) / |r - c|; a step is halved until M does not grow (a strip's M is
+        # nearly flat along it, where a full step can overshoot)
         du = flat_u - centre[:, :1]
         ds = flat_s - centre[:, 1:]
         r = np.maximum(np.hypot(du, ds), 1e-9 * scale)
@@ -466,11 +474,21 @@ def _evaluate(geo: _Geometry, felt: Felt, d, force, u, s, w, delta) -> PatchResu
         step = -np.stack([(h22 * g[:, 0] - h12 * g[:, 1]) / safe,
                           (h11 * g[:, 1] - h12 * g[:, 0]) / safe], axis=-1)
         step = np.where(ok[:, None], step, 0.0)
-        length = np.max(np.abs(step), axis=-1, keepdims=True)
-        step = step * np.minimum(1.0, 0.05 * scale / np.maximum(length, _TINY))
-        centre = centre + step
+        step = step * np.minimum(
+            1.0, 0.05 * scale / np.maximum(np.max(np.abs(step), axis=-1, keepdims=True), _TINY))
+        moved_by = np.zeros(len(d))
+        for _ in range(6):
+            trial = centre + step
+            value = torsion(trial)
+            better = value <= best
+            centre = np.where(better[:, None], trial, centre)
+            moved_by = np.where(better, np.max(np.abs(step), axis=-1), moved_by)
+            best = np.where(better, value, best)
+            if np.all(better):
+                break
+            step = np.where(better[:, None], 0.0, 0.5 * step)
         # the torsion integral is stationary at the median: a micrometre is plenty
-        if np.max(length) <= 1e-6 * scale:
+        if np.max(moved_by) <= 1e-6 * scale:
             break
     moved = np.max(np.abs(centre - cop), axis=-1)
     if np.any(moved > 1e-7 * scale):
@@ -556,6 +574,10 @@ def _setup(part_radius_m, pad, felt, adapt_rad, tilt_rad, nodes_u, nodes_s, *fir
         raise ValueError(f"part_radius_m must be finite and > 0, got {radius}")
     if not (np.all(np.isfinite(alpha)) and np.all(np.isfinite(beta))):
         raise ValueError("adapt_rad and tilt_rad must be finite")
+    # below 1e-12 rad a turn moves nothing (1e-13 m over the pad): zero, so no event of the
+    # quadrature lies at an overflowing distance
+    alpha = np.where(np.abs(alpha) < 1e-12, 0.0, alpha)
+    beta = np.where(np.abs(beta) < 1e-12, 0.0, beta)
     if nodes_s is None:
         nodes_s = 2 if felt.stiffening == 0.0 else 10
     geo = _Geometry(pad, pad.curvature_mismatch(radius), alpha, beta, nodes_u, nodes_s)
