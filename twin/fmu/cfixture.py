@@ -18,7 +18,7 @@ import numpy as np
 from ..arm import FixtureArms
 from ..arm.capacity import ARM_FIELDS
 from ..feasibility import internal_force
-from ..scenario import Scenario
+from ..scenario import MU_MAX, Scenario
 from .ctable import c_double, c_string
 from .variables import MAX_LOAD_N, STATUS_NAMES
 
@@ -50,10 +50,10 @@ def squeeze(scenario: Scenario) -> np.ndarray | None:
 
 
 def fixture_macros(scenario: Scenario) -> dict[str, str]:
-    """Sizes, statuses and the load range for ``twin_fmu_generated.h``."""
+    """Sizes, statuses, the load range and mu's upper bound for ``twin_fmu_generated.h``."""
     problem = scenario.problem()
     macros = {"TWIN_FMU_COUNT": str(problem.count), "TWIN_FMU_SIZE": str(problem.size),
-              "TWIN_FMU_MAX_LOAD": c_double(MAX_LOAD_N)}
+              "TWIN_FMU_MAX_LOAD": c_double(MAX_LOAD_N), "TWIN_FMU_MU_MAX": c_double(MU_MAX)}
     macros.update({f"TWIN_FMU_STATUS_{name}": str(code) for code, name in STATUS_NAMES.items()})
     return macros
 

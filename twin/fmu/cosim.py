@@ -23,11 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import FmuError
 from ..io import atomic_write_text
 from ..scenario import Scenario, scenario_from_dict
-from .bindings import SCENARIO_RESOURCE
-from .build import FmuError
-from .slave import Slave
+from .build import SCENARIO_RESOURCE
+from .host import Slave
 from .variables import WRENCH_NAMES
 
 

@@ -18,9 +18,11 @@ for the plant) and compared with an independent reference:
 A difference is a build error. The run gives the Modelica Association's
 cross-check files, under ``documentation/cross-check/`` in the FMU:
 ``<Model>_in.csv`` (the inputs), ``<Model>_ref.csv`` (the reference),
-``<Model>_ref.opt`` (start, stop, step, tolerance) and ``ReadMe.txt``;
-:func:`export_cross_check` lays them out beside the FMU as fmpy's
-``validate_test_fmu`` expects (``fmus/<fmi>/cs/<platform>/twin/<version>/<Model>/``).
+``<Model>_ref.opt`` (start, stop, step, tolerance) and ``ReadMe.txt`` (the rules: names as
+in modelDescription.xml, time first and increasing, each file under 1 MB);
+:func:`export_cross_check` lays them out beside the FMU as the cross-check repository and
+``fmpy.cross_check.validate_vendor_repo`` expect
+(``fmus/<fmi>/cs/<platform>/twin/<version>/<Model>/``, one per platform of the FMU).
 """
 
 from __future__ import annotations
@@ -34,6 +36,9 @@ import numpy as np
 
 from ..errors import FmuError, InfeasibleLoad
 from ..scenario import Scenario
+from .compiler import PLATFORMS
+from .host import reset_fmpy_logger
+from .sources import twin_version
 from .variables import ACCEL_NAMES, ALPHA_NAMES, GRAVITY_NAMES, WRENCH_NAMES
 
 FORCE_RTOL, PRESSURE_RTOL, PLANT_TOL = 1e-7, 1e-6, 1e-9
@@ -41,6 +46,13 @@ FORCE_RTOL, PRESSURE_RTOL, PLANT_TOL = 1e-7, 1e-6, 1e-9
 parameter, 1e-9 by default, the reference at the API's 1e-11; the tests hold the shipped
 scenarios to 1e-9)."""
 MAX_CLAMPS_IN_CSV = 8  # the reference CSV must stay under 1 MB
+
+
+def validate(path: str | Path) -> list[str]:
+    """fmpy's validation problems of an FMU (empty when it is valid)."""
+    from fmpy.validation import validate_fmu
+
+    return [str(p) for p in validate_fmu(str(path))]
 
 
 @dataclass
@@ -77,8 +89,6 @@ def _simulate(fmu: Path, times: np.ndarray, inputs: dict, outputs: list[str]) ->
     from fmpy import simulate_fmu
 
     step = float(times[1] - times[0])
-    from .slave import reset_fmpy_logger
-
     messages = []
     try:
         return simulate_fmu(str(fmu), start_time=0.0, stop_time=float(times[-1]),
@@ -257,28 +267,51 @@ def cross_check_files(run: CheckRun, identifier: str, title: str) -> list[tuple[
     return files
 
 
-def export_cross_check(fmu: str | Path, root: str | Path) -> Path:
-    """Lay the FMU and its cross-check files out for fmpy's ``validate_test_fmu``.
+def platform_folders(fmu: str | Path) -> list[str]:
+    """The ``binaries/`` folders an FMU carries (sorted)."""
+    with zipfile.ZipFile(fmu) as z:
+        return sorted({n.split("/")[1] for n in z.namelist()
+                       if n.startswith("binaries/") and n.count("/") >= 2 and n.split("/")[2]})
 
-    Returns the model directory ``root/fmus/<fmi>/cs/<platform>/twin/<version>/<Model>``.
+
+def export_cross_check(fmu: str | Path, root: str | Path) -> list[Path]:
+    """Lay the FMU and its cross-check files out as the FMI Cross-Check repository expects.
+
+    One model directory ``root/fmus/<fmi>/cs/<platform>/twin/<version>/<Model>/`` per platform
+    the FMU carries (FMI 2.0: ``linux64``, ``win64``, ``darwin64``, ``aarch64-linux``; FMI 3.0
+    the tuples), each with ``<Model>.fmu``, ``<Model>_ref.csv``, ``<Model>_in.csv`` (inputs),
+    ``<Model>_ref.opt`` and ``ReadMe.txt``: what ``python -m
+    fmpy.cross_check.validate_vendor_repo root`` validates (it reads FMI 1.0 and 2.0, and
+    the platforms c-code, darwin64, linux32/64 and win32/64).
+
+    Returns:
+        The model directories.
     """
     from fmpy import read_model_description
-
-    from .compiler import platform_folder
-    from .native import twin_version
 
     fmu = Path(fmu)
     md = read_model_description(str(fmu))
     identifier = md.coSimulation.modelIdentifier
-    fmi = int(md.fmiVersion[0])
-    folder = Path(root) / "fmus" / md.fmiVersion / "cs" / platform_folder(fmi) / "twin"
-    model_dir = folder / twin_version() / identifier
-    model_dir.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(fmu, model_dir / f"{identifier}.fmu")
     with zipfile.ZipFile(fmu) as z:
         members = [n for n in z.namelist() if n.startswith("documentation/cross-check/")]
         if not members:
             raise FmuError(f"{fmu}: no documentation/cross-check/ files (not a native twin FMU)")
-        for name in members:
-            (model_dir / Path(name).name).write_bytes(z.read(name))
-    return model_dir
+        files = {Path(n).name: z.read(n) for n in members}
+    folders = platform_folders(fmu)
+    if not folders:
+        raise FmuError(f"{fmu}: no binaries/ (nothing to cross-check)")
+    out = []
+    for folder in folders:
+        model_dir = (Path(root) / "fmus" / md.fmiVersion / "cs" / folder / "twin" / twin_version()
+                     / identifier)
+        model_dir.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(fmu, model_dir / f"{identifier}.fmu")
+        for name, data in files.items():
+            (model_dir / name).write_bytes(data)
+        out.append(model_dir)
+    return out
+
+
+def known_folders(fmi: int) -> set[str]:
+    """Every ``binaries/`` folder name twin writes under FMI ``fmi``."""
+    return {p.folder(fmi) for p in PLATFORMS.values() if p.folder(fmi)}

@@ -9,7 +9,13 @@ generated C (:mod:`twin.fmu.ctable`). What the attributes promise:
 - ``canHandleVariableCommunicationStepSize``: the optimizer is quasi-static and
   the plant is a closed form of time, any step works;
 - parameters ``tunable`` with ``initial="exact"``, outputs ``initial="calculated"``
-  (computed when initialization mode ends), all listed as initial unknowns;
+  (computed lazily from the values set so far: in Initialization Mode when read, in Step
+  Mode after a set), all listed as initial unknowns;
+- ``min`` / ``max`` on every bounded variable (:class:`~twin.fmu.variables.Variable`);
+- output ``dependencies`` (FMI 2.0 ``ModelStructure/Outputs``, FMI 3.0 ``<Output>``): the
+  inputs (and FMI 3.0's ``time``) each output is computed from, as the C computes it
+  (``Variable.depends_on``); initial unknowns also list the parameters;
+- units with their SI base-unit exponents and display units (kN, bar, deg, ...);
 - a ``guid`` / ``instantiationToken`` derived from the FMU's content.
 """
 
@@ -18,16 +24,52 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 
-from .patch import start_text, unit_definitions
-from .variables import Variable
+from .variables import DISPLAY_UNITS, UNITS, Variable
 
 LOG_CATEGORIES = (
-    ("logEvents", "Changes of status at info level (\"feasible again\"), when logging is on"),
-    ("logStatusWarning", "Infeasible or non-finite inputs, invalid parameters, no convergence"),
-    ("logStatusError", "Misuse of the FMI interface (unknown value reference, wrong type, ...)"),
+    ("logEvents", "Changes back to normal at info level (\"feasible again\", arms within their "
+                  "limits again); on with loggingOn"),
+    ("logStatusWarning", "Infeasible or non-finite inputs, invalid parameters, no convergence, "
+                         "an arm outside its limits: each change of status or cause"),
+    ("logStatusError", "Misuse of the FMI interface (unknown value reference, wrong type, a "
+                       "step size <= 0, a communication point other than the current time, a "
+                       "corrupted state) and internal errors"),
 )
+"""The log categories, in the C's bit order (``FMU_LOG_*`` in twin/native/fmu_model.h).
+Warnings and errors are logged from instantiation on, events with ``loggingOn``;
+``setDebugLogging`` with no categories turns all on or off, with categories exactly those on
+(or those off)."""
 
 _FMI3_TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean"}
+
+
+def unit_definitions(units) -> ET.Element:
+    """``<UnitDefinitions>``: each unit with its SI base-unit exponents and display units."""
+    definitions = ET.Element("UnitDefinitions")
+    for name in sorted(units):
+        unit = ET.SubElement(definitions, "Unit", name=name)
+        ET.SubElement(unit, "BaseUnit", {k: str(v) for k, v in UNITS[name].items()})
+        for display, factor in DISPLAY_UNITS.get(name, ()):
+            ET.SubElement(unit, "DisplayUnit", name=display, factor=repr(factor))
+    return definitions
+
+
+def start_text(value) -> str:
+    """An attribute value that round-trips: 17 significant digits for a double."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    return repr(float(value))
+
+
+def dependencies(variables: Sequence[Variable], output: Variable, initial: bool) -> list[int]:
+    """Indexes (into ``variables``) of what ``output`` is computed from: its inputs and the
+    independent variable, and for an initial unknown (``initial``) also its parameters."""
+    kinds = ("input", "independent", "parameter") if initial else ("input", "independent")
+    names = output.depends_on
+    return [i for i, v in enumerate(variables) if v.causality in kinds
+            and (names is None and v.causality != "independent" or names and v.name in names)]
 
 
 def _variability(v: Variable) -> str:
@@ -58,6 +100,9 @@ def _attributes(vr: int, v: Variable) -> tuple[dict, dict]:
         typed["start"] = start_text(v.start)
     if v.unit:
         typed["unit"] = v.unit
+    for bound in ("min", "max"):
+        if getattr(v, bound) is not None and v.type != "Boolean":
+            typed[bound] = start_text(getattr(v, bound))
     return attributes, typed
 
 
@@ -68,11 +113,13 @@ def _fmi2_variables(root: ET.Element, variables: Sequence[Variable]) -> None:
         element = ET.SubElement(model_variables, "ScalarVariable", attributes)
         ET.SubElement(element, v.type, typed)
     structure = ET.SubElement(root, "ModelStructure")
-    outputs = [str(vr + 1) for vr, v in enumerate(variables) if v.causality == "output"]
+    outputs = [(vr, v) for vr, v in enumerate(variables) if v.causality == "output"]
     for tag in ("Outputs", "InitialUnknowns"):
         group = ET.SubElement(structure, tag)
-        for index in outputs:
-            ET.SubElement(group, "Unknown", index=index)
+        for vr, v in outputs:
+            known = dependencies(variables, v, initial=tag == "InitialUnknowns")
+            ET.SubElement(group, "Unknown", index=str(vr + 1),
+                          dependencies=" ".join(str(i + 1) for i in known))
 
 
 def _fmi3_variables(root: ET.Element, variables: Sequence[Variable]) -> None:
@@ -83,10 +130,12 @@ def _fmi3_variables(root: ET.Element, variables: Sequence[Variable]) -> None:
             attributes["variability"] = "continuous"
         ET.SubElement(model_variables, _FMI3_TYPES[v.type], {**attributes, **typed})
     structure = ET.SubElement(root, "ModelStructure")
-    outputs = [str(vr) for vr, v in enumerate(variables) if v.causality == "output"]
+    outputs = [(vr, v) for vr, v in enumerate(variables) if v.causality == "output"]
     for tag in ("Output", "InitialUnknown"):
-        for vr in outputs:
-            ET.SubElement(structure, tag, valueReference=vr)
+        for vr, v in outputs:
+            known = dependencies(variables, v, initial=tag == "InitialUnknown")
+            ET.SubElement(structure, tag, valueReference=str(vr),
+                          dependencies=" ".join(map(str, known)))
 
 
 def model_description(variables: Sequence[Variable], *, fmi: int, identifier: str, token: str,

@@ -20,12 +20,19 @@ TEMPLATES = Path(__file__).resolve().parents[1] / "data" / "templates" / "fmu"
 OPTIMIZER_NOTES = (
     ("Inputs: the wrench w the clamps exert on the part (object frame, G f = w) and/or the "
      "part's motion (acceleration, angular acceleration, gravity direction); they add up."),
-    "The outputs after doStep(t, h) are the optimum for the inputs set before that call.",
+    ("The outputs are the optimum for the inputs set so far: computed when read in "
+     "Initialization Mode, after a set in Step Mode, and at doStep (every output depends on "
+     "the inputs its dependencies list: direct feedthrough, no state)."),
     ("A non-finite input or an invalid parameter (status 2), a load out of range (status 2) "
      "or one that cannot be held (status 3) gives feasible = false, keeps the last feasible "
-     "outputs, logs once per change of status and makes doStep return a warning."),
+     "outputs, logs each change of status or of its cause and makes doStep return a "
+     "warning; so does an arm outside its limits (pressures_within_limits false)."),
+    ("doStep refuses (error, with a message) a step size <= 0 and a communication point "
+     "other than the FMU's current time."),
 )
-PLANT_NOTES = ("Outputs in object-frame axes at the end of each step; no inputs.",)
+PLANT_NOTES = ("Outputs in object-frame axes at the end of each step (in Initialization Mode: "
+               "at the start time); no inputs. Parameters whose motions overflow the doubles "
+               "are refused with a warning, the outputs kept.",)
 
 
 def _panels(kind: str, count: int) -> list[tuple[str, list[str], float]]:

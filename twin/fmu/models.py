@@ -14,7 +14,7 @@ import numpy as np
 
 from ..scenario import Scenario
 from . import cfixture, crosscheck
-from .native import NativeModel, core_files
+from .sources import NativeModel, core_files
 from .plant import plant_variables
 from .variables import optimizer_variables
 

@@ -40,12 +40,18 @@ def shell_inertia(mass_kg: float, radius_m: float, length_m: float | None) -> np
 
 
 def gravity_vector(direction: np.ndarray, magnitude_mps2: float) -> np.ndarray:
-    """g = magnitude * direction / |direction|, (3,) [m/s^2]; zero for a zero direction."""
+    """g = magnitude * direction / |direction|, (3,) [m/s^2]; zero for a zero direction.
+
+    The norm is scaled as the FMU's (``fmu_unit_direction``): s ||direction / s|| with
+    s = max |direction_j|, so (0, 1e308, -1e308) is a direction and (0, 0, -5e-324) too.
+    """
     direction = np.asarray(direction, dtype=float)
-    norm = float(np.linalg.norm(direction))
-    if norm == 0.0:
+    scale = float(np.max(np.abs(direction))) if direction.size else 0.0
+    if not (scale > 0.0 and np.isfinite(scale)):
         return np.zeros(3)
-    return magnitude_mps2 * direction / norm
+    unit = direction / scale
+    unit = unit / np.sqrt(float(unit @ unit))
+    return magnitude_mps2 * unit
 
 
 def motion_wrench(

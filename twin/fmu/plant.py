@@ -30,7 +30,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from ..units import STANDARD_GRAVITY_MPS2
-from .variables import AXES, Variable
+from .variables import AXES, POSITIVE, Variable
 
 
 @dataclass(frozen=True)
@@ -159,62 +159,23 @@ SCALAR_OUTPUTS = (
 
 
 def plant_variables(plant: TransportRoll | None = None) -> tuple[Variable, ...]:
-    """Variables of the plant FMU: its parameters (start = ``plant``), then its outputs."""
+    """Variables of the plant FMU: its parameters (start = ``plant``), then its outputs.
+
+    Every output is a closed form of time and of every parameter but ``gravity``
+    (informative): those are its ``depends_on`` (FMI 2.0 has no time variable, so there it
+    depends on no input). ``brake_duration`` and ``roll_duration`` must be > 0.
+    """
     plant = plant or TransportRoll()
+    positive = {"brake_duration", "roll_duration"}
     variables = [
         Variable(f.name, "Real", "parameter", _PARAMETERS[f.name][1], _PARAMETERS[f.name][0],
-                 float(getattr(plant, f.name)))
+                 float(getattr(plant, f.name)), POSITIVE if f.name in positive else None)
         for f in fields(plant)
     ]
+    sources = ("time", *(f.name for f in fields(plant) if f.name != "gravity"))
     for name, unit, text in _OUTPUTS:
-        variables += [Variable(f"{name}_{a}", "Real", "output", text.format(a=a), unit)
-                      for a in AXES]
-    variables += [Variable(n, "Real", "output", d, u) for n, u, d in SCALAR_OUTPUTS]
+        variables += [Variable(f"{name}_{a}", "Real", "output", text.format(a=a), unit,
+                               depends_on=sources) for a in AXES]
+    variables += [Variable(n, "Real", "output", d, u, depends_on=sources)
+                  for n, u, d in SCALAR_OUTPUTS]
     return tuple(variables)
-
-
-def plant_outputs(plant: TransportRoll, t: float) -> list[float]:
-    """The plant's outputs at time t, in :func:`plant_variables` order."""
-    k = plant.kinematics(t)
-    values = [float(x) for name, _, _ in _OUTPUTS for x in k[name][0]]
-    return values + [float(k[name][0]) for name, _, _ in SCALAR_OUTPUTS]
-
-
-def check_plant(plant: TransportRoll) -> str:
-    """Empty if the parameters are usable, else the first problem, naming the parameter."""
-    for f in fields(plant):
-        value = getattr(plant, f.name)
-        if not math.isfinite(value):
-            return f"parameter {f.name} must be finite (got {value!r})"
-    for name in ("brake_duration", "roll_duration"):
-        if getattr(plant, name) <= 0:
-            return f"parameter {name} must be > 0 (got {getattr(plant, name):g})"
-    return ""
-
-
-class PlantCore:
-    """State and step of the plant FMU: parameters in ``param``, outputs at ``time_s``."""
-
-    def __init__(self, log=None):
-        self.variables = plant_variables()
-        self.log = log or (lambda level, message: None)
-        self.param = {v.name: v.start for v in self.variables if v.causality == "parameter"}
-        self.input_names, self.inputs = (), []
-        self.output_names = tuple(v.name for v in self.variables if v.causality == "output")
-        self.outputs = [0.0] * len(self.output_names)
-        self.message = ""
-
-    def step(self, time_s: float) -> None:
-        """Outputs at time ``time_s`` [s]; invalid parameters keep the last outputs, logged once."""
-        plant = TransportRoll(**{k: float(v) for k, v in self.param.items()})
-        text = check_plant(plant)
-        if text and text != self.message:
-            self.log("error", f"t = {time_s:.6g} s: {text}")
-        self.message = text
-        if not text:
-            self.outputs[:] = plant_outputs(plant, time_s)
-
-    def error(self, text: str) -> None:
-        """An unexpected exception in a step: outputs kept, logged."""
-        self.message = text
-        self.log("error", text)

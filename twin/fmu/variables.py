@@ -1,14 +1,14 @@
 """The variable tables of the FMUs: one list per FMU, shared by both FMI versions.
 
-One :class:`Variable` per FMI variable: name, type, causality, unit, description
-and start value. The slaves register exactly these (:mod:`twin.fmu.bindings`),
-the model-description patcher writes their units (:mod:`twin.fmu.patch`) and
-``docs/fmu.md`` documents them. Variability follows from type and causality:
+One :class:`Variable` per FMI variable: name, type, causality, unit, description,
+start value, bounds and what an output depends on. The model description
+(:mod:`twin.fmu.description`), the generated C table (:mod:`twin.fmu.ctable`) and
+``docs/fmu.md`` come from these. Variability follows from type and causality:
 parameters are ``tunable`` (changed between steps without rebuilding), real
 inputs and outputs ``continuous``, integer and Boolean outputs ``discrete``.
 
 Names are flat identifiers (``clamp_3_force_z``): valid under FMI's structured
-naming convention and free of the attribute names pythonfmu reserves.
+naming convention.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from typing import Literal
 
 import numpy as np
 
-from ..scenario import OBJECTIVE_KINDS, Scenario
+from ..scenario import MU_MAX, OBJECTIVE_KINDS, Scenario
 from ..units import STANDARD_GRAVITY_MPS2
 
 UNITS: dict[str, dict[str, int]] = {
@@ -77,6 +77,10 @@ MAX_LOAD_N = 1e30
 far beyond any fixture, and small enough that every intermediate of Newton's method stays
 inside the range of doubles."""
 
+POSITIVE = 2.2250738585072014e-308
+"""The ``min`` of a variable that must be > 0 (FMI's ``min`` is inclusive): the least normal
+double; the FMU itself refuses 0 (status 2, or a warning for the plant)."""
+
 VarType = Literal["Real", "Integer", "Boolean"]
 Causality = Literal["parameter", "input", "output"]
 
@@ -92,6 +96,10 @@ class Variable:
         description: What it is, with its convention.
         unit: Unit name from :data:`UNITS`, or None for dimensionless values.
         start: Start value of parameters and inputs (outputs have none).
+        min, max: Bounds the FMU accepts (``min`` / ``max`` in the model description), or
+            None; outside them it refuses the value (status 2 for the optimizer).
+        depends_on: Outputs: the parameters, inputs and independent variable it is computed
+            from (the model description's ``dependencies``); None: every one of them.
     """
 
     name: str
@@ -100,6 +108,9 @@ class Variable:
     description: str
     unit: str | None = None
     start: float | int | bool | None = None
+    min: float | int | None = None
+    max: float | int | None = None
+    depends_on: tuple[str, ...] | None = None
 
     @property
     def variability(self) -> str:
@@ -143,6 +154,24 @@ def _supply_start(scenario: Scenario) -> float:
         return DEFAULT_SUPPLY_PRESSURE_PA
 
 
+def total_dependencies(name: str) -> tuple[str, ...]:
+    """What ``total_<name>`` is computed from (twin/native/fmu_loads.c, ``fmu_total_wrench``).
+
+    w = wrench + w_motion, w_motion = -[F; c x F - I alpha] with F = m (g - a) and
+    g = |g| dir / |dir|: a force component reads its own wrench input, its own acceleration
+    and the whole gravity direction (the normalisation); a moment component about axis j its
+    own wrench input, the two other accelerations (c x F), the gravity direction and alpha_j;
+    both read the mass and |g|, the moments the centre of mass c.
+    """
+    axis = name[-1]
+    others = [a for a in AXES if a != axis]
+    if name[7] == "f":
+        return (f"wrench_f{axis}", f"accel_{axis}", *GRAVITY_NAMES, "part_mass",
+                "gravity_magnitude")
+    return (f"wrench_m{axis}", *(f"accel_{a}" for a in others), f"alpha_{axis}", *GRAVITY_NAMES,
+            "part_mass", *(f"center_of_mass_{a}" for a in AXES), "gravity_magnitude")
+
+
 def optimizer_variables(scenario: Scenario) -> tuple[Variable, ...]:
     """Variables of the optimizer FMU for ``scenario``: parameters, inputs, outputs.
 
@@ -156,23 +185,25 @@ def optimizer_variables(scenario: Scenario) -> tuple[Variable, ...]:
     com = scenario.part.center_of_mass_m
     P, I, O = "parameter", "input", "output"
     v = [
-        Variable("mu", "Real", P, "Friction coefficient mu at every pad (> 0)", None, fx.mu),
+        Variable("mu", "Real", P,
+                 f"Friction coefficient mu at every pad (> 0, at most {MU_MAX:g} as in the "
+                 "scenario; outside: status 2)", None, fx.mu, POSITIVE, MU_MAX),
         Variable("wp", "Real", P, "W_p of Eq. 14, weight of tr(P) (> 0)", None,
-                 scenario.objective.wp),
+                 scenario.objective.wp, POSITIVE),
         Variable("wi", "Real", P, "W_i of Eq. 14, weight of tr(P^-1) (> 0)", None,
-                 scenario.objective.wi),
+                 scenario.objective.wi, POSITIVE),
         Variable("part_mass", "Real", P,
                  "Mass m of the part, for the motion load m (g - a) and its inertia (>= 0)",
-                 "kg", float(scenario.part.mass_kg or 0.0)),
+                 "kg", float(scenario.part.mass_kg or 0.0), 0.0),
         *(Variable(f"center_of_mass_{a}", "Real", P,
                    f"Centre of mass of the part, {a} in the object frame", "m", float(c))
           for a, c in zip(AXES, com)),
         Variable("gravity_magnitude", "Real", P,
                  "|g|; gravity is gravity_magnitude times the unit vector gravity_dir (>= 0)",
-                 "m/s2", g_norm),
+                 "m/s2", g_norm, 0.0),
         Variable("supply_pressure", "Real", P,
                  "Supply pressure of every arm (> 0); a value other than the scenario's "
-                 "replaces every arm's supply", "Pa", _supply_start(scenario)),
+                 "replaces every arm's supply", "Pa", _supply_start(scenario), POSITIVE),
         Variable("compute_pressures", "Boolean", P,
                  "Run the arm statics (cylinder pressures); false: pressure outputs 0 Pa and "
                  "pressures_within_limits false", None, True),
@@ -180,17 +211,19 @@ def optimizer_variables(scenario: Scenario) -> tuple[Variable, ...]:
                  "Objective of the clamp forces: 0 paper (Eq. 14), 1 paper-limited (Eq. 14 "
                  "among the forces the arms deliver at the supply; none: feasible false, "
                  "status 3), 2 min-pressure (the least largest cylinder pressure, Eq. 14 "
-                 "among its ties)", None, OBJECTIVE_CODES[scenario.objective.kind]),
+                 "among its ties)", None, OBJECTIVE_CODES[scenario.objective.kind], 0,
+                 len(OBJECTIVE_KINDS) - 1),
         Variable("compute_capacity", "Boolean", P,
                  "Also compute min_supply_pressure under objective_kind 0 and "
                  "disturbance_margin under every kind (arm poses and barrier solves: 1 to "
                  "20 ms a step for 8 clamps instead of 20 us); false: those outputs are 0", None,
                  False),
         Variable("tolerance", "Real", P,
-                 "Newton's stopping test, relative KKT residual (> 0)", None, DEFAULT_TOLERANCE),
+                 "Newton's stopping test, relative KKT residual (> 0)", None, DEFAULT_TOLERANCE,
+                 POSITIVE),
         Variable("max_iterations", "Integer", P,
                  "Cap on Newton iterations per run (>= 1); a warm start that fails is retried "
-                 "once from a cold start", None, DEFAULT_MAX_ITERATIONS),
+                 "once from a cold start", None, DEFAULT_MAX_ITERATIONS, 1),
     ]
     for name, w in zip(WRENCH_NAMES, _wrench_start(scenario)):
         force = name[7] == "f"
@@ -248,7 +281,7 @@ def optimizer_variables(scenario: Scenario) -> tuple[Variable, ...]:
                    f"Wrench w balanced at this step, {n[7:]}: {n} "
                    + ("minus the motion load m (g - a)" if n[7] == "f" else
                       "minus the motion load's moment c x m (g - a) - I alpha"),
-                   "N" if n[7] == "f" else "N.m")
+                   "N" if n[7] == "f" else "N.m", depends_on=total_dependencies(n))
           for n in WRENCH_NAMES),
         Variable("feasible", "Boolean", O,
                  "The outputs are clamp forces strictly inside every friction cone that balance "
@@ -261,9 +294,10 @@ def optimizer_variables(scenario: Scenario) -> tuple[Variable, ...]:
                  "0 converged optimum, 1 not converged within max_iterations, 2 bad input "
                  "(non-finite input, invalid parameter, or a load beyond "
                  f"{MAX_LOAD_N:g} N or N m), "
-                 "3 infeasible load, 4 internal error"),
+                 "3 infeasible load, 4 internal error", min=0, max=4),
         Variable("iterations", "Integer", O,
-                 "Newton iterations of this step (both runs when a warm start was retried)"),
+                 "Newton iterations of this step (both runs when a warm start was retried)",
+                 min=0),
     ]
     return tuple(v)
 

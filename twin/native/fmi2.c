@@ -42,9 +42,8 @@ const char *fmi2GetVersion(void) { return fmi2Version; }
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nCategories,
                                const fmi2String categories[])
 {
-    (void)nCategories, (void)categories;
-    INSTANCE->logging_on = loggingOn;
-    return fmi2OK;
+    return (fmi2Status)fmu_set_debug_logging(INSTANCE, loggingOn != fmi2False, nCategories,
+                                             (const char *const *)categories);
 }
 
 fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,

@@ -33,9 +33,8 @@ const char *fmi3GetVersion(void) { return fmi3Version; }
 fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn, size_t nCategories,
                                const fmi3String categories[])
 {
-    (void)nCategories, (void)categories;
-    INSTANCE->logging_on = loggingOn;
-    return fmi3OK;
+    return (fmi3Status)fmu_set_debug_logging(INSTANCE, loggingOn != fmi3False, nCategories,
+                                             (const char *const *)categories);
 }
 
 fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName,

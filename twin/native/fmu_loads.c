@@ -4,6 +4,8 @@
  * total wrench w = wrench inputs + w_motion and the arms' apparent gravity g - a.
  *
  *   w_motion = -[m (g - a); c x m (g - a) - I_c alpha],  g = |g| dir / |dir|,
+ *   |dir| a scaled norm: s ||dir / s||, s = max |dir_j| (no overflow at 1e308, and a
+ *   subnormal direction is still a direction),
  *   I_c = diag(m R^2, m (R^2/2 + L^2/12), m (R^2/2 + L^2/12))  (thin-walled shell about X0).
  */
 #include <math.h>
@@ -37,6 +39,12 @@ const char *fmu_check_parameters(const double *v, char *text, size_t size)
             snprintf(text, size, "parameter %s: must be > 0 (got %g)", name, x);
         else
             continue;
+        return text;
+    }
+    if (v[FMU_VR_MU] > TWIN_FMU_MU_MAX) {
+        snprintf(text, size, "parameter mu: %g is out of range: a clamp pad's friction "
+                 "coefficient is at most %g (as in the scenario's fixture.mu)", v[FMU_VR_MU],
+                 TWIN_FMU_MU_MAX);
         return text;
     }
     for (i = 0; i < sizeof FINITE / sizeof FINITE[0]; ++i)
@@ -105,18 +113,37 @@ const char *fmu_check_inputs(const double *v, char *text, size_t size)
     return bad ? text : NULL;
 }
 
-static double norm3(const double *a) { return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+int fmu_unit_direction(const double dir[3], double unit[3])
+{
+    double scale = 0.0, n = 0.0;
+    int j;
+    for (j = 0; j < 3; ++j)
+        if (fabs(dir[j]) > scale)
+            scale = fabs(dir[j]);
+    if (!(scale > 0.0) || !isfinite(scale)) {
+        unit[0] = unit[1] = unit[2] = 0.0;
+        return 0;
+    }
+    for (j = 0; j < 3; ++j) {
+        unit[j] = dir[j] / scale; /* exact for a power-of-two scale, in [-1, 1] otherwise */
+        n += unit[j] * unit[j];
+    }
+    n = sqrt(n); /* in [1, sqrt 3] */
+    for (j = 0; j < 3; ++j)
+        unit[j] /= n;
+    return 1;
+}
 
 /* g = |g| dir / |dir|, zero for a zero direction */
 static void gravity_vector(const double *v, double g[3])
 {
-    double dir[3], n;
+    double dir[3], unit[3];
     int j;
     for (j = 0; j < 3; ++j)
         dir[j] = v[GDIR[j]];
-    n = norm3(dir);
+    fmu_unit_direction(dir, unit);
     for (j = 0; j < 3; ++j)
-        g[j] = n == 0.0 ? 0.0 : v[FMU_VR_GRAVITY_MAGNITUDE] * dir[j] / n;
+        g[j] = v[FMU_VR_GRAVITY_MAGNITUDE] * unit[j];
 }
 
 /* w = wrench inputs + the motion wrench, (6) [N, N m] */
@@ -147,11 +174,11 @@ void fmu_total_wrench(const double *v, double w[6])
 /* g - a: what the arms on the moving ring feel; the scenario's gravity without inputs */
 void fmu_arm_gravity(const double *v, double g[3])
 {
-    double a[3], dir[3];
+    double a[3], dir[3], unit[3];
     int j;
     for (j = 0; j < 3; ++j)
         a[j] = v[ACCEL[j]], dir[j] = v[GDIR[j]];
-    if (norm3(dir) == 0.0) {
+    if (!fmu_unit_direction(dir, unit)) {
         for (j = 0; j < 3; ++j)
             g[j] = twin_fmu_arm_gravity[j] - a[j];
         return;

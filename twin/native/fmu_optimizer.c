@@ -23,8 +23,9 @@
  * Never NaN, never an error: a non-finite input or an invalid parameter (status 2), a
  * load out of range (status 2) or one that cannot be held (status 3; under paper-limited also
  * a load the arms cannot hold at the supply) sets feasible = 0,
- * keeps the last good outputs and returns a warning; messages are logged when the
- * status changes.
+ * keeps the last good outputs and returns a warning; so does an arm outside its limits
+ * (pressures_within_limits false). Messages are logged at every change of status, and of
+ * cause within a status.
  */
 #include <math.h>
 #include <stdio.h>
@@ -106,6 +107,27 @@ void fmu_model_reset(fmu_instance *inst)
 {
     memset(&inst->s.model, 0, sizeof inst->s.model);
     inst->s.model.status = TWIN_FMU_STATUS_OK;
+}
+
+static int flag(int x) { return x == 0 || x == 1; }
+
+static int finite_all(const double *x, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; ++i)
+        if (!isfinite(x[i]))
+            return 0;
+    return 1;
+}
+
+int fmu_model_state_valid(const fmu_model_state *m)
+{
+    return flag(m->have_x) && flag(m->have_q) && flag(m->have_last) && flag(m->have_direction)
+           && m->status >= TWIN_FMU_STATUS_OK && m->status <= TWIN_FMU_STATUS_ERROR
+           && (m->result == FMU_OK || m->result == FMU_WARNING)
+           && (!m->have_x || finite_all(m->x, TWIN_FMU_X))
+           && (!m->have_q || finite_all(&m->q[0][0], 4 * TWIN_FMU_COUNT))
+           && (!m->have_direction || finite_all(m->direction, 6));
 }
 
 /* --- the solve ------------------------------------------------------------------------ */
@@ -224,11 +246,49 @@ static int solve(fmu_instance *inst, const double w_obj[6], twin_info *info, int
 
 /* --- status and messages ----------------------------------------------------------------- */
 
+/* What caused a status: a hash of its message with the numbers left out (the words and the
+ * names stay: "clamp_3: pressure: ... bar" and "clamp_4: ..." are two causes, two loads
+ * beyond reach one). 0 for no message. */
+static int is_digit(unsigned char c) { return c >= '0' && c <= '9'; }
+
+static unsigned long cause_of(int status, const char *text)
+{
+    unsigned long hash = 2166136261ul ^ (unsigned long)status;
+    const unsigned char *c = (const unsigned char *)text;
+    int word = 0; /* inside a name, whose digits count (clamp_3) */
+    if (!text || !text[0])
+        return 0;
+    while (*c) {
+        const int sign = (*c == '-' || *c == '+' || *c == '.') && is_digit(c[1]);
+        if (!word && (is_digit(*c) || sign)) { /* a number, %g's exponent included: skip it */
+            ++c;
+            while (is_digit(*c) || *c == '.')
+                ++c;
+            if ((*c == 'e' || *c == 'E')
+                && (is_digit(c[1]) || ((c[1] == '-' || c[1] == '+') && is_digit(c[2])))) {
+                c += 2;
+                while (is_digit(*c))
+                    ++c;
+            }
+            continue;
+        }
+        word = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || *c == '_'
+               || (word && is_digit(*c));
+        hash = ((hash ^ *c) * 16777619ul) & 0xfffffffful;
+        ++c;
+    }
+    return hash ? hash : 1;
+}
+
+/* Publish status (and its message) and log every change: of status, and of cause within a
+ * status. The step returns OK only when feasible, converged and every arm is within its
+ * limits; a warning otherwise. */
 static fmu_status set_status(fmu_instance *inst, int status, const char *text, double time_s)
 {
     fmu_model_state *m = &inst->s.model;
     const int has_text = text && text[0];
     const int feasible = inst->s.values[FMU_VR_FEASIBLE] != 0.0;
+    const unsigned long cause = cause_of(status, text);
     if (status != m->status && status == TWIN_FMU_STATUS_OK)
         fmu_log(inst, has_text ? FMU_WARNING : FMU_OK,
                 has_text ? "logStatusWarning" : "logEvents",
@@ -238,12 +298,17 @@ static fmu_status set_status(fmu_instance *inst, int status, const char *text, d
         fmu_log(inst, status == TWIN_FMU_STATUS_ERROR ? FMU_ERROR : FMU_WARNING,
                 status == TWIN_FMU_STATUS_ERROR ? "logStatusError" : "logStatusWarning",
                 "t = %.6g s: %s", time_s, has_text ? text : "(no message)");
-    else if (has_text && !m->has_text)
-        fmu_log(inst, FMU_WARNING, "logStatusWarning", "t = %.6g s: %s", time_s, text);
+    else if (cause != m->cause && has_text)
+        fmu_log(inst, status == TWIN_FMU_STATUS_ERROR ? FMU_ERROR : FMU_WARNING,
+                status == TWIN_FMU_STATUS_ERROR ? "logStatusError" : "logStatusWarning",
+                "t = %.6g s: %s (status %d, another cause)", time_s, text, status);
+    else if (cause != m->cause)
+        fmu_log(inst, FMU_OK, "logEvents", "t = %.6g s: every arm within its limits again "
+                "(status %d)", time_s, status);
     m->status = status;
-    m->has_text = has_text;
+    m->cause = cause;
     inst->s.values[FMU_VR_STATUS] = status;
-    m->result = (feasible && status == TWIN_FMU_STATUS_OK) ? FMU_OK : FMU_WARNING;
+    m->result = (feasible && status == TWIN_FMU_STATUS_OK && !has_text) ? FMU_OK : FMU_WARNING;
     return (fmu_status)m->result;
 }
 

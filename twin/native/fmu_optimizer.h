@@ -24,32 +24,37 @@ typedef struct fmu_model_state {
     double last[FMU_SETTABLE_COUNT]; /* parameters and inputs of the last step */
     int have_x, have_q, have_last;
     int status;                  /* the status output of the last step */
-    int has_text;                /* the last step carried a warning text */
+    unsigned long cause;         /* what caused it: a hash of its message's words (0: none) */
     int result;                  /* what the last step returned (fmu_status) */
 } fmu_model_state;
 
 /* --- fmu_loads.c: parameters and inputs ------------------------------------------- */
 /* NULL if every parameter is valid, else text (filled) naming the first problem. */
-const char *fmu_check_parameters(const double *values, char *text, size_t size);
+FMU_INTERNAL const char *fmu_check_parameters(const double *values, char *text, size_t size);
 /* NULL if every input is finite, else text (filled) naming the non-finite ones. */
-const char *fmu_check_inputs(const double *values, char *text, size_t size);
+FMU_INTERNAL const char *fmu_check_inputs(const double *values, char *text, size_t size);
 /* w = wrench inputs + the motion wrench, (6) [N, N m]. */
-void fmu_total_wrench(const double *values, double w[6]);
+FMU_INTERNAL void fmu_total_wrench(const double *values, double w[6]);
 /* g - a, what the arms on the moving ring feel; the scenario's gravity without inputs. */
-void fmu_arm_gravity(const double *values, double g[3]);
+FMU_INTERNAL void fmu_arm_gravity(const double *values, double g[3]);
+
+/* dir / |dir| by a scaled norm (no overflow, no underflow to zero); 0 for the zero vector. */
+FMU_INTERNAL int fmu_unit_direction(const double dir[3], double unit[3]);
 
 /* --- generated constants (twin/fmu/cfixture.py) ------------------------------------ */
-extern const double twin_fmu_blocks[TWIN_FMU_COUNT * 6 * TWIN_FMU_SIZE]; /* G_i, twin_core.h */
-extern const double twin_fmu_normals[TWIN_FMU_COUNT * 3];   /* z_i, object frame */
-extern const double twin_fmu_tangents[TWIN_FMU_COUNT * 6];  /* t_1i, t_2i, object frame */
-extern const double twin_fmu_squeeze[TWIN_FMU_X];   /* internal force x_c, G x_c = 0 [unit] */
-extern const int twin_fmu_has_squeeze;              /* 0: the fixture has no force closure */
-extern const double twin_fmu_scale;                 /* newtons per objective unit */
-extern const double twin_fmu_reference_length;      /* moments / this in residuals [m] */
-extern const double twin_fmu_part_radius;           /* R [m], for the shell inertia */
-extern const double twin_fmu_part_length;           /* L [m] (0: a ring) */
-extern const double twin_fmu_arm_gravity[3];        /* the arms' gravity without inputs */
-extern const twin_arm twin_fmu_arms[TWIN_FMU_COUNT];
-extern const char *const twin_fmu_clamp_names[TWIN_FMU_COUNT];
+/* G_i (twin_core.h), the normals z_i and tangents t_1i, t_2i (object frame) */
+FMU_INTERNAL extern const double twin_fmu_blocks[TWIN_FMU_COUNT * 6 * TWIN_FMU_SIZE];
+FMU_INTERNAL extern const double twin_fmu_normals[TWIN_FMU_COUNT * 3];
+FMU_INTERNAL extern const double twin_fmu_tangents[TWIN_FMU_COUNT * 6];
+/* the internal force x_c, G x_c = 0 [unit]; twin_fmu_has_squeeze 0: no force closure */
+FMU_INTERNAL extern const double twin_fmu_squeeze[TWIN_FMU_X];
+FMU_INTERNAL extern const int twin_fmu_has_squeeze;
+FMU_INTERNAL extern const double twin_fmu_scale;            /* newtons per objective unit */
+FMU_INTERNAL extern const double twin_fmu_reference_length; /* moments / this in residuals [m] */
+FMU_INTERNAL extern const double twin_fmu_part_radius;      /* R [m], for the shell inertia */
+FMU_INTERNAL extern const double twin_fmu_part_length;      /* L [m] (0: a ring) */
+FMU_INTERNAL extern const double twin_fmu_arm_gravity[3];   /* the arms' gravity, no inputs */
+FMU_INTERNAL extern const twin_arm twin_fmu_arms[TWIN_FMU_COUNT];
+FMU_INTERNAL extern const char *const twin_fmu_clamp_names[TWIN_FMU_COUNT];
 
 #endif /* TWIN_FMU_OPTIMIZER_H */

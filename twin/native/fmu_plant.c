@@ -12,9 +12,13 @@
  *   alpha = theta'' e_y + psi'' R_y e_x + psi' theta' e_y x R_y e_x,
  *
  * outputs in object-frame axes (R^T v); the gravity direction R^T (0, 0, -1).
- * The outputs after doStep(t, h) are those at t + h.
+ * The outputs after doStep(t, h) are those at t + h; in Initialization Mode those at the
+ * start time. Parameters whose motions overflow (an acceleration bound such as
+ * |A_p| (2 pi f_p)^2 beyond the doubles) are refused like invalid ones: a warning naming
+ * them, the outputs kept.
  */
 #include <math.h>
+#include <stdio.h>
 
 #include "fmu_model.h"
 
@@ -41,17 +45,65 @@ void fmu_model_reset(fmu_instance *inst)
     inst->s.model.steps = 0;
 }
 
-/* 0 if the parameters are usable, else 1 + the value reference of the first bad one. */
-static int check(const double *v)
+int fmu_model_state_valid(const fmu_model_state *m)
+{
+    return m->steps >= 0
+           && (m->problem == 0 || (m->problem >= 1 && m->problem <= FMU_VARIABLE_COUNT)
+               || (m->problem > PLANT_OVERFLOW && m->problem <= PLANT_OVERFLOW + 4));
+}
+
+/* The motions whose bounds are checked, their parameters, and the bound's formula. */
+static const char *const MOTIONS[4][2] = {
+    {"heave_amplitude, heave_frequency", "|A_h| (2 pi f_h)^2"},
+    {"pitch_amplitude, pitch_frequency, part_height",
+     "|A_p| (2 pi f_p)^2 (1 + |h|) + (A_p 2 pi f_p)^2 |h|"},
+    {"roll_turns, roll_duration", "2 pi |n| (60 / T_r^2 + 30 / T_r)"},
+    {"roll_turns, roll_duration, pitch_amplitude, pitch_frequency",
+     "(2 pi |n| 30 / T_r) |A_p| 2 pi f_p"},
+};
+
+/* 0 if the parameters are usable, else the problem (see fmu_plant.h), with text filled. */
+static int check(const double *v, char *text, size_t size)
 {
     size_t i;
+    double wh, wp, total, bound[4], sum = 0.0;
     for (i = 0; i < sizeof PARAMETERS / sizeof PARAMETERS[0]; ++i)
-        if (!isfinite(v[PARAMETERS[i]]))
+        if (!isfinite(v[PARAMETERS[i]])) {
+            snprintf(text, size, "parameter %s must be finite (got %g)",
+                     fmu_variables[PARAMETERS[i]].name, v[PARAMETERS[i]]);
             return 1 + (int)PARAMETERS[i];
-    if (!(v[FMU_VR_BRAKE_DURATION] > 0.0))
-        return 1 + FMU_VR_BRAKE_DURATION;
-    if (!(v[FMU_VR_ROLL_DURATION] > 0.0))
-        return 1 + FMU_VR_ROLL_DURATION;
+        }
+    if (!(v[FMU_VR_BRAKE_DURATION] > 0.0) || !(v[FMU_VR_ROLL_DURATION] > 0.0)) {
+        const unsigned vr = v[FMU_VR_BRAKE_DURATION] > 0.0 ? FMU_VR_ROLL_DURATION
+                                                           : FMU_VR_BRAKE_DURATION;
+        snprintf(text, size, "parameter %s must be > 0 (got %g)", fmu_variables[vr].name, v[vr]);
+        return 1 + (int)vr;
+    }
+    wh = 2.0 * PI * fabs(v[FMU_VR_HEAVE_FREQUENCY]);
+    wp = 2.0 * PI * fabs(v[FMU_VR_PITCH_FREQUENCY]);
+    total = 2.0 * PI * fabs(v[FMU_VR_ROLL_TURNS]);
+    bound[0] = fabs(v[FMU_VR_HEAVE_AMPLITUDE]) * wh * wh;
+    bound[1] = fabs(v[FMU_VR_PITCH_AMPLITUDE]) * wp * wp * (1.0 + fabs(v[FMU_VR_PART_HEIGHT]))
+               + (v[FMU_VR_PITCH_AMPLITUDE] * wp) * (v[FMU_VR_PITCH_AMPLITUDE] * wp)
+                     * fabs(v[FMU_VR_PART_HEIGHT]);
+    bound[2] = total * (60.0 / v[FMU_VR_ROLL_DURATION] / v[FMU_VR_ROLL_DURATION]
+                        + 30.0 / v[FMU_VR_ROLL_DURATION]);
+    bound[3] = total * 30.0 / v[FMU_VR_ROLL_DURATION] * fabs(v[FMU_VR_PITCH_AMPLITUDE]) * wp;
+    for (i = 0; i < 4; ++i) {
+        if (!isfinite(bound[i])) {
+            snprintf(text, size, "parameters %s: the motion's acceleration bound %s overflows "
+                     "the doubles; every output would be non-finite", MOTIONS[i][0],
+                     MOTIONS[i][1]);
+            return PLANT_OVERFLOW + 1 + (int)i;
+        }
+        sum += bound[i];
+    }
+    if (!isfinite(sum + fabs(v[FMU_VR_BRAKE_DECELERATION]))) {
+        snprintf(text, size, "parameters heave_*, pitch_*, roll_*, part_height and "
+                 "brake_deceleration: the sum of the motions' accelerations overflows the "
+                 "doubles; every output would be non-finite");
+        return PLANT_OVERFLOW + 1;
+    }
     return 0;
 }
 
@@ -125,23 +177,23 @@ fmu_status fmu_model_update(fmu_instance *inst, double time_s, double step_end_s
         FMU_VR_HEAVE,
     };
     double *v = inst->s.values, out[15];
-    int problem = check(v), i;
+    char text[512];
+    int problem = check(v, text, sizeof text), i;
     (void)time_s;
-    if (problem && problem != inst->s.model.problem) {
-        const unsigned vr = (unsigned)(problem - 1);
-        if (!isfinite(v[vr]))
-            fmu_log(inst, FMU_WARNING, "logStatusWarning",
-                    "t = %.6g s: parameter %s must be finite (got %g); outputs kept",
-                    step_end_s, fmu_variables[vr].name, v[vr]);
-        else
-            fmu_log(inst, FMU_WARNING, "logStatusWarning",
-                    "t = %.6g s: parameter %s must be > 0 (got %g); outputs kept", step_end_s,
-                    fmu_variables[vr].name, v[vr]);
-    }
+    if (problem && problem != inst->s.model.problem)
+        fmu_log(inst, FMU_WARNING, "logStatusWarning", "t = %.6g s: %s; outputs kept",
+                step_end_s, text);
     inst->s.model.problem = problem;
     if (problem)
         return FMU_WARNING;
     kinematics(v, step_end_s, out);
+    for (i = 0; i < 15; ++i)
+        if (!isfinite(out[i])) {
+            fmu_log(inst, FMU_WARNING, "logStatusWarning",
+                    "t = %.6g s: output %s is not finite (%g); outputs kept", step_end_s,
+                    fmu_variables[OUTPUTS[i]].name, out[i]);
+            return FMU_WARNING;
+        }
     for (i = 0; i < 15; ++i)
         v[OUTPUTS[i]] = out[i];
     inst->s.model.steps += 1;

@@ -1,10 +1,12 @@
-"""One FMU instance driven through fmpy (FMI 2.0 ``FMU2Slave`` or 3.0 ``FMU3Slave``), by name.
+"""The host side: one FMU instance driven through fmpy (FMI 2.0 ``FMU2Slave`` or 3.0
+``FMU3Slave``), by name.
 
-A small facade for the co-simulation master and the benchmark: values are set
-and read by variable name (typed by the model description), log messages are
-collected in ``messages``, and :meth:`Slave.close` frees the instance and its
-unzipped directory. Value references are resolved once, so a step in a loop
-costs only the fmpy calls.
+A small facade for the co-simulation master (:mod:`twin.fmu.cosim`), the build-time checks
+and the benchmark: values are set and read by variable name (typed by the model
+description), log messages are collected in ``messages``, and :meth:`Slave.close` frees the
+instance and its unzipped directory. Value references are resolved once, so a step in a loop
+costs only the fmpy calls. (The pythonfmu backend and its slave scripts are gone: every FMU
+twin builds is native C; this is fmpy's side of the interface.)
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from ctypes import byref
 
 from fmpy import extract, read_model_description
 
-from .build import FmuError
+from ..errors import FmuError
 
 _LEVELS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
 _BY_NAME: weakref.WeakValueDictionary = weakref.WeakValueDictionary()
