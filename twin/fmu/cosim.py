@@ -42,6 +42,8 @@ class CosimResult:
         connected: Optimizer inputs driven by the plant.
         messages: ``(instance, level, text)`` logged by the FMUs.
         wall_time_s: Wall time of the loop [s].
+        supply_pressure_Pa: The optimizer's ``supply_pressure`` in the run (None if it has
+            none).
     """
 
     time_s: np.ndarray
@@ -50,6 +52,7 @@ class CosimResult:
     connected: list[str]
     messages: list[tuple[str, str, str]] = field(default_factory=list)
     wall_time_s: float = 0.0
+    supply_pressure_Pa: float | None = None
 
     @property
     def steps(self) -> int:
@@ -71,7 +74,8 @@ def bundled_scenario(optimizer_fmu: str | Path) -> Scenario:
 
 def run_cosim(optimizer_fmu, plant_fmu, stop_time: float, step: float, *,
               optimizer_values: dict | None = None, plant_values: dict | None = None,
-              wrench=(0.0,) * 6, progress: bool = False) -> CosimResult:
+              wrench=(0.0,) * 6, progress: bool = False,
+              connections: list[tuple[str, str]] | None = None) -> CosimResult:
     """Run the co-simulation from t = 0 to ``stop_time`` with step ``step`` [s].
 
     Args:
@@ -80,6 +84,8 @@ def run_cosim(optimizer_fmu, plant_fmu, stop_time: float, step: float, *,
         optimizer_values, plant_values: Parameter values by name, set in initialization mode.
         wrench: The optimizer's wrench inputs (6,) [N, N m], held constant.
         progress: Show a tqdm progress bar.
+        connections: (plant output, optimizer input) pairs (an SSP's wiring); None: every
+            plant output that is an optimizer input of the same name.
 
     Raises:
         FmuError: an FMU is missing or fails, a name is unknown, or the step is not positive.
@@ -95,10 +101,17 @@ def run_cosim(optimizer_fmu, plant_fmu, stop_time: float, step: float, *,
         plant = Slave(plant_fmu, "plant")
         optimizer = Slave(optimizer_fmu, "optimizer")
         plant_out = plant.outputs("real")
-        connected = [n for n in plant_out
-                     if n in optimizer.variables and optimizer.variables[n].causality == "input"]
+        if connections is None:
+            connections = [(n, n) for n in plant_out if n in optimizer.variables
+                           and optimizer.variables[n].causality == "input"]
+        for out, inp in connections:
+            if out not in plant_out or getattr(optimizer.variables.get(inp), "causality",
+                                               None) != "input":
+                raise FmuError(f"connection plant.{out} -> optimizer.{inp}: not a real plant "
+                               "output and an optimizer input")
+        connected = [inp for _, inp in connections]
         read_plant = plant.getter(plant_out)
-        pick = [plant_out.index(n) for n in connected]
+        pick = [plant_out.index(out) for out, _ in connections]
         set_inputs = optimizer.setter(connected)
         readers = {kind: (names, optimizer.getter(names))
                    for kind in ("real", "integer", "boolean")
@@ -119,10 +132,12 @@ def run_cosim(optimizer_fmu, plant_fmu, stop_time: float, step: float, *,
         plant.set(plant_values or {})
         optimizer.set(optimizer_values or {})
         optimizer.set(dict(zip(WRENCH_NAMES, map(float, wrench))))
-        plant.exit_initialization()
-        y = read_plant()
+        y = read_plant()  # in Initialization Mode: the plant at the start time
         set_inputs([y[i] for i in pick])
+        plant.exit_initialization()
         optimizer.exit_initialization()
+        supply = (float(optimizer.getter(["supply_pressure"])()[0])
+                  if "supply_pressure" in optimizer.variables else None)
         record()
         t0 = time.perf_counter()
         loop = range(steps)
@@ -151,7 +166,8 @@ def run_cosim(optimizer_fmu, plant_fmu, stop_time: float, step: float, *,
         columns.update(zip(names, values.T))
     units = {n: _unit(plant, n) for n in plant_out}
     units.update({n: _unit(optimizer, n) for names, _ in readers.values() for n in names})
-    return CosimResult(np.arange(steps + 1) * step, columns, units, connected, messages, wall)
+    return CosimResult(np.arange(steps + 1) * step, columns, units, connected, messages, wall,
+                       supply)
 
 
 def _unit(slave: Slave, name: str) -> str:
