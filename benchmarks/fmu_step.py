@@ -1,4 +1,4 @@
-"""Cost of one optimizer FMU doStep (paper example, warm-started): native C against pythonfmu.
+"""Cost of one optimizer FMU doStep (paper example, warm-started): native C against the API.
 
     python benchmarks/fmu_step.py [--steps 2000] [--repeats 3] [--quick]
 
@@ -8,13 +8,14 @@ load and the sequence repeats smoothly). Everything is measured in one run,
 round robin, so the ratios compare like with like on a shared machine:
 
 - ``doStep`` alone, median over the steps (the wrench inputs set before each call,
-  outside the timing): the native FMU (FMI 2.0 and 3.0) and the pythonfmu FMU
-  (``--backend python``), without and with pressures (``compute_pressures``);
+  outside the timing): the native FMU (FMI 2.0 and 3.0, this machine's binary as the build
+  makes it), without and with pressures (``compute_pressures``);
 - a whole FMU step through fmpy (set 6 inputs, doStep, get every real output), per step;
 - the direct API: ``twin.solve(problem.with_load(w), init=previous, tol=1e-9,
   max_iter=50)``, and with ``FixtureArms.statics`` (Pinocchio) for the pressures.
 
-Aim: the native doStep under 20 us warm (pythonfmu's was about 140 us).
+Aim: the native doStep under 20 us warm (the retired pythonfmu FMU's was about 140 us); the
+ratios are against the direct API's warm solve in the same run.
 ``--quick`` (CI): 200 steps, one round.
 """
 
@@ -31,7 +32,7 @@ import numpy as np
 import twin
 from twin.arm import FixtureArms
 from twin.fmu import build_optimizer_fmu
-from twin.fmu.slave import Slave
+from twin.fmu.host import Slave
 from twin.fmu.variables import WRENCH_NAMES
 
 SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "paper-15t.toml"
@@ -119,17 +120,15 @@ def main() -> None:
                                 "direct API + FixtureArms.statics": direct_arms}
     slaves = []
     with tempfile.TemporaryDirectory() as tmp:
-        for backend, fmi in (("native", 2), ("native", 3), ("python", 2)):
-            path = build_optimizer_fmu(SCENARIO, Path(tmp) / f"bench-{backend}-{fmi}.fmu",
-                                       fmi=fmi, backend=backend)
+        for fmi in (2, 3):
+            path = build_optimizer_fmu(SCENARIO, Path(tmp) / f"bench-{fmi}.fmu", fmi=fmi)
             for pressures in (False, True):
-                label = f"{backend} FMI {fmi}.0{' + pressures' if pressures else ''}"
-                slave = open_slave(path, f"{backend}{fmi}{pressures}", pressures)
+                label = f"native FMI {fmi}.0{' + pressures' if pressures else ''}"
+                slave = open_slave(path, f"native{fmi}{pressures}", pressures)
                 slaves.append(slave)
                 only, whole = fmu_runner(slave, wrenches)
                 cases[f"doStep {label}"] = only
-                if backend == "native" or not pressures:
-                    cases[f"fmpy step {label}"] = whole
+                cases[f"fmpy step {label}"] = whole
         for run in cases.values():
             run()  # warm-up round
         best = {name: np.inf for name in cases}
@@ -143,13 +142,13 @@ def main() -> None:
     print(f"paper example, {scenario.count} clamps, {n} steps of {H * 1e3:g} ms, best of {reps}"
           f" rounds; Newton iterations per step (API): mean {np.mean(iterations):.2f}, "
           f"max {max(iterations)}; last FMU statuses {statuses}")
-    base = best["doStep python FMI 2.0"]
-    print(f"{'case':44} {'us per step':>12} {'vs pythonfmu doStep':>20}")
+    base = best["direct API twin.solve"]
+    print(f"{'case':44} {'us per step':>12} {'vs the API solve':>20}")
     for name, seconds in best.items():
         print(f"{name:44} {seconds * 1e6:12.2f} {seconds / base:20.3f}")
     native = best["doStep native FMI 2.0"]
     print(f"native doStep (FMI 2.0, warm, median): {native * 1e6:.1f} us, "
-          f"{'under' if native < 20e-6 else 'OVER'} the 20 us aim; pythonfmu {base * 1e6:.0f} us "
+          f"{'under' if native < 20e-6 else 'OVER'} the 20 us aim; the API {base * 1e6:.0f} us "
           f"({base / native:.0f} x); with pressures "
           f"{best['doStep native FMI 2.0 + pressures'] * 1e6:.1f}"
           f" us against {best['direct API + FixtureArms.statics'] * 1e6:.0f} us for the API "

@@ -17,8 +17,8 @@ import pytest
 import twin
 from twin.arm import FixtureArms
 from twin.fmu.cfixture import ARM_FIELDS, arm_values
-from twin.fmu.compiler import compile_library, library_suffix
-from twin.fmu.native import NATIVE_DIR
+from twin.fmu.compiler import compile_library, host_platform
+from twin.fmu.sources import NATIVE_DIR
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -42,7 +42,7 @@ Vec3 = ctypes.c_double * 3
 
 @pytest.fixture(scope="module")
 def lib(tmp_path_factory):
-    out = tmp_path_factory.mktemp("arm") / f"arm{library_suffix()}"
+    out = tmp_path_factory.mktemp("arm") / f"arm{host_platform().suffix}"
     compile_library([NATIVE_DIR / "arm.c"], [NATIVE_DIR], out, export_all=True)
     library = ctypes.CDLL(str(out))
     library.twin_arm_solve.argtypes = [ctypes.POINTER(Arm), Vec3, Vec3, ctypes.c_void_p,

@@ -14,7 +14,7 @@ import twin
 from twin.cli import main
 from twin.fmu import FmuError, build_optimizer_fmu, validate
 from twin.fmu.plant import TransportRoll
-from twin.fmu.templates import model_identifier
+from twin.fmu.sources import model_identifier
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "scenarios" / "paper-15t.toml"
@@ -175,7 +175,7 @@ def test_unit_exponents_match_the_definitions():
     assert np.isclose(dict(twin.fmu.variables.DISPLAY_UNITS["rad"])["deg"], 57.29577951308232)
 
 
-# --- the native backend (issue 11) -------------------------------------------------------------
+# --- the native FMU (issue 11) ---------------------------------------------------------------
 
 def _attributes(fmu) -> tuple[dict, dict]:
     import xml.etree.ElementTree as ET
@@ -188,7 +188,7 @@ def _attributes(fmu) -> tuple[dict, dict]:
 @pytest.mark.parametrize("key", ["paper2", "paper3", "plant2", "plant3"])
 def test_native_model_description_promises_what_importers_expect(fmus, key):
     """needsExecutionTool false, state get/set and serialisation, twin's version, a GUID."""
-    from twin.fmu.native import twin_version
+    from twin.fmu.sources import twin_version
 
     root, cs = _attributes(fmus[key])
     state = "canGetAndSetFMUState" if key.endswith("3") else "canGetAndSetFMUstate"
@@ -218,7 +218,7 @@ def test_sources_binary_and_documentation_are_shipped(fmus, key):
     is for this platform, and documentation/ has the page, the plot and the cross-check files."""
     from fmpy import read_model_description
 
-    from twin.fmu.compiler import platform_folder
+    from twin.fmu.compiler import host_platform
 
     md = read_model_description(str(fmus[key]))
     identifier = md.coSimulation.modelIdentifier
@@ -230,7 +230,9 @@ def test_sources_binary_and_documentation_are_shipped(fmus, key):
     assert listed and all(f"sources/{n}" in names for n in listed)
     assert {"sources/twin_core.h", "sources/arm.h", "sources/twin_fmu_generated.h"} <= names
     assert ("sources/buildDescription.xml" in names) == key.endswith("3")
-    assert f"binaries/{platform_folder(int(key[-1]))}/{identifier}.so" in names
+    assert f"binaries/{host_platform().folder(int(key[-1]))}/{identifier}.so" in names
+    assert {n.split("/")[1] for n in names if n.startswith("binaries/")} == {
+        host_platform().folder(int(key[-1]))}  # the default: this machine's platform only
     assert png.startswith(b"\x89PNG")
     assert all(v.name in page for v in md.modelVariables) and "result.png" in page
     for suffix in ("_in.csv", "_ref.csv", "_ref.opt"):
@@ -248,7 +250,7 @@ def test_cross_check_files_pass_fmpys_validate_test_fmu(fmus, key, tmp_path):
 
     from twin.fmu.crosscheck import export_cross_check
 
-    model_dir = export_cross_check(fmus[key], tmp_path)
+    model_dir, = export_cross_check(fmus[key], tmp_path)  # one platform: this machine's
     assert validate_test_fmu(str(model_dir)) == []
     name = model_dir.name
     opts = read_ref_opt_file(str(model_dir / f"{name}_ref.opt"))
@@ -263,6 +265,36 @@ def test_cross_check_files_pass_fmpys_validate_test_fmu(fmus, key, tmp_path):
         assert np.abs(res[column] - ref[column]).max() <= 1e-7 * scale, column
 
 
+def test_the_vendor_repository_layout_passes_validate_vendor_repo(tmp_path):
+    """The committed FMUs laid out as the FMI Cross-Check repository expects (one folder per
+    platform each carries): `python -m fmpy.cross_check.validate_vendor_repo DIR` exits 0
+    with 0 problems, having validated the FMI 2.0 ones (it reads 1.0 and 2.0 only); a
+    reference CSV naming a variable the FMU lacks makes it fail."""
+    import subprocess
+    import sys
+
+    from twin.fmu.crosscheck import export_cross_check
+
+    shipped = [ROOT / "fmu" / n for n in ("paper-15t.fmu", "plant.fmu", "paper-15t-fmi3.fmu")]
+    if not all(p.is_file() for p in shipped):
+        pytest.skip("fmu/ is not built (run fmu/build.sh)")
+    dirs = [d for fmu in shipped for d in export_cross_check(fmu, tmp_path)]
+    assert {d.parts[-5] for d in dirs} >= {"linux64", "win64", "darwin64", "x86_64-windows"}
+    for d in dirs:
+        assert all(f.stat().st_size <= 1e6 for f in d.iterdir() if f.suffix != ".fmu")
+    command = [sys.executable, "-m", "fmpy.cross_check.validate_vendor_repo", str(tmp_path)]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=600, check=False)
+    assert done.returncode == 0, done.stdout[-3000:]
+    assert "0 problems found" in done.stdout
+    validated = int(re.search(r"Validated (\d+) FMUs", done.stdout).group(1))
+    assert validated == 6  # paper and plant, FMI 2.0: linux64, win64, darwin64
+    ref = next(d for d in dirs if d.parts[-5] == "linux64" and d.name == "Paper15t")
+    csv = ref / "Paper15t_ref.csv"
+    csv.write_text(csv.read_text().replace("clamp_1_force_x", "no_such_variable", 1))
+    broken = subprocess.run(command, capture_output=True, text=True, timeout=600, check=False)
+    assert broken.returncode == 1 and "no_such_variable" in broken.stdout
+
+
 def test_no_c_compiler_is_a_clear_error(tmp_path, monkeypatch):
     """Without a compiler the native build fails with a message saying what to do; no file left."""
     from twin.errors import CompilerError
@@ -271,7 +303,8 @@ def test_no_c_compiler_is_a_clear_error(tmp_path, monkeypatch):
     monkeypatch.setenv("PATH", str(tmp_path))
     monkeypatch.delenv("CC", raising=False)
     monkeypatch.setattr(compiler.sysconfig, "get_config_var", lambda name: None)
-    with pytest.raises(CompilerError, match="no C compiler found.*--backend python"):
+    monkeypatch.setattr(compiler, "zig_command", lambda: None)
+    with pytest.raises(CompilerError, match="no C compiler found.*pip install ziglang"):
         build_optimizer_fmu(EXPERIMENT, tmp_path / "exp.fmu")
     assert not (tmp_path / "exp.fmu").exists()
     monkeypatch.setenv("CC", "definitely-not-a-compiler")
@@ -279,25 +312,12 @@ def test_no_c_compiler_is_a_clear_error(tmp_path, monkeypatch):
         compiler.find_compiler()
 
 
-@pytest.mark.slow
-def test_python_backend_still_builds(tmp_path):
-    """--backend python: a pythonfmu FMU with the same variables, valid, needing Python."""
-    native = read_model_description(str(build_optimizer_fmu(EXPERIMENT, tmp_path / "n.fmu")))
-    python = build_optimizer_fmu(EXPERIMENT, tmp_path / "p.fmu", backend="python")
-    md = read_model_description(str(python))
-    assert validate(python) == [] and md.coSimulation.needsExecutionTool is not False
-    assert [(v.name, v.causality, v.unit) for v in md.modelVariables] == [
-        (v.name, v.causality, v.unit) for v in native.modelVariables]
-    with pytest.raises(FmuError, match="backend"):
-        build_optimizer_fmu(EXPERIMENT, tmp_path / "x.fmu", backend="java")
-
-
 def test_cli_cross_check_and_info(fmus, tmp_path, capsys):
     """`twin fmu cross-check` lays out the files and finds 0 problems; `twin fmu info` lists the
     variables with their units; a missing FMU is exit 2."""
     assert main(["fmu", "cross-check", str(fmus["paper3"]), "-o", str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert "validate_test_fmu: 0 problem(s)" in out and "fmus/3.0/cs/" in out
+    assert "validate_test_fmu: 0 problem(s)" in out and "fmus/3.0/cs/x86_64-linux" in out
     assert main(["fmu", "info", str(fmus["paper2"])]) == 0
     assert "clamp_8_pressure" in capsys.readouterr().out
     assert main(["fmu", "cross-check", str(tmp_path / "none.fmu"), "-o", str(tmp_path)]) == 2

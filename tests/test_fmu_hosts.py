@@ -419,7 +419,7 @@ int main(int argc, char **argv) {
     fmi2Component c = fmi2Instantiate("master", fmi2CoSimulation, argv[2], "", &cb, 0, 1);
     unsigned vr[6], out = (unsigned)atoi(argv[4]);
     int steps = atoi(argv[5]), k, i, bad = 0;
-    double w0[6] = {10e3, 50e3, -147e3, 2e3, -8e3, 5e3}, t = 0.0, f = 0.0;
+    double w0[6] = {10e3, 50e3, -147e3, 2e3, -8e3, 5e3}, t = 0.0, t_state = 0.0, f = 0.0;
     fmi2FMUstate state = NULL;
     for (i = 0; i < 6; i++) vr[i] = (unsigned)atoi(argv[3]) + (unsigned)i;
     if (argc > 10) { /* objective_kind, compute_capacity = true, supply_pressure */
@@ -443,7 +443,10 @@ int main(int argc, char **argv) {
         fmi2SetReal(c, vr, 6, w);
         bad |= fmi2DoStep(c, t, 1e-3, 1) > fmi2Warning;
         t += 1e-3;
-        if (k % 50 == 49) { fmi2SetFMUstate(c, state); fmi2GetFMUstate(c, &state); }
+        if (k % 50 == 49) { /* roll back: the time too */
+            fmi2SetFMUstate(c, state); t = t_state;
+            fmi2GetFMUstate(c, &state); t_state = t;
+        }
         fmi2GetReal(c, &out, 1, &f);
         bad |= !isfinite(f);
     }
@@ -464,7 +467,7 @@ def c_master(fmus, tmp_path_factory):
     from fmpy import read_model_description
 
     from twin.fmu.compiler import find_compiler
-    from twin.fmu.native import fmi_headers_dir
+    from twin.fmu.sources import fmi_headers_dir
 
     where = tmp_path_factory.mktemp("cmaster")
     (where / "master.c").write_text(C_MASTER)

@@ -30,8 +30,13 @@ from fmpy.fmi1 import FMICallException
 import twin
 from twin.fmu.host import Slave
 from twin.fmu.motion import gravity_vector, motion_wrench, shell_inertia
-from twin.fmu.variables import (ACCEL_NAMES, ALPHA_NAMES, GRAVITY_NAMES, STATUS_BAD_INPUT,
-                                WRENCH_NAMES)
+from twin.fmu.variables import (
+    ACCEL_NAMES,
+    ALPHA_NAMES,
+    GRAVITY_NAMES,
+    STATUS_BAD_INPUT,
+    WRENCH_NAMES,
+)
 
 FORCES = [f"clamp_{i + 1}_force_{a}" for i in range(8) for a in "xyz"]
 H = 0.01

@@ -19,7 +19,7 @@ from fmpy import simulate_fmu
 
 import twin
 from twin.arm import FixtureArms
-from twin.fmu.slave import Slave, reset_fmpy_logger
+from twin.fmu.host import Slave, reset_fmpy_logger
 from twin.fmu.variables import OBJECTIVE_KINDS, STATUS_BAD_INPUT, STATUS_INFEASIBLE, WRENCH_NAMES
 from twin.pipeline import run
 
@@ -204,27 +204,3 @@ def test_the_scenarios_kind_is_the_start_value_and_is_cross_checked(paper, tmp_p
                       for row in ref[1:]])
     assert np.all((least > 8e5) & (least < 1.1e6))  # about the paper load's 9.37 bar
     assert "min_supply_pressure" in readme
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("code", [1, 2], ids=OBJECTIVE_KINDS[1:])
-def test_the_python_backend_gives_the_native_answers(fmus, paper, tmp_path, code):
-    """--backend python (pythonfmu, twin.fmu.core through twin.objectives) under objective_kind
-    1 and 2 with compute_capacity: the native FMU's forces, min_supply_pressure and margin to
-    1e-8, and the same statuses, at 10 bar and at 6 bar (paper-limited: status 3)."""
-    from twin.fmu import build_optimizer_fmu
-
-    python = build_optimizer_fmu(ROOT / "scenarios" / "paper-15t.toml", tmp_path / "py.fmu",
-                                 backend="python")
-    w0 = np.asarray(paper.load.wrench)
-    load = w0 * (1.0 + 0.02 * np.sin(2 * np.pi * 5.0 * TIMES[:, None]))
-    outputs = FORCES + ["min_supply_pressure", "disturbance_margin", "status"]
-    for supply in (RICH, 6e5):
-        values = {"objective_kind": code, "supply_pressure": supply, "compute_capacity": True}
-        sig = _signal(dict(zip(WRENCH_NAMES, load.T)))
-        a = _simulate(python, sig, outputs, values)
-        b = _simulate(fmus[2], sig, outputs, values)
-        np.testing.assert_array_equal(a["status"], b["status"])
-        for name in outputs[:-1]:
-            scale = max(np.abs(b[name]).max(), 1.0)
-            assert np.abs(a[name] - b[name]).max() <= 1e-8 * scale, name

@@ -1,6 +1,6 @@
 """The shipped FMUs' binaries run on their platforms, not just link (issue 25).
 
-One plain C master (``tests/data/fmu_master/master.c``), cross-compiled with the ziglang
+One plain C master (``twin/data/fmu/master.c``, :mod:`twin.fmu.platforms`), built with the ziglang
 wheel, runs the paper example's cross-check input (the build-time check's signal, 101
 communication points) through the committed ``fmu/paper-15t.fmu`` (FMI 2.0) and
 ``fmu/paper-15t-fmi3.fmu`` (FMI 3.0):
@@ -32,23 +32,8 @@ import pytest
 from fmpy import read_model_description
 
 ROOT = Path(__file__).resolve().parents[1]
-MASTER = ROOT / "tests" / "data" / "fmu_master" / "master.c"
 COMMITTED = {2: ROOT / "fmu" / "paper-15t.fmu", 3: ROOT / "fmu" / "paper-15t-fmi3.fmu"}
-WINE = "/usr/lib/wine/wine64"
-OLD_GLIBC = Path(os.environ.get("TWIN_OLD_GLIBC")
-                 or Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-                 / "twin" / "debian11-glibc")
 TOLERANCE = 1e-8
-TYPES = {"Real": 0, "Float64": 0, "Integer": 1, "Int32": 1, "Boolean": 2}
-
-
-def _zig() -> list[str]:
-    from twin.fmu.compiler import zig_command
-
-    zig = zig_command()
-    if zig is None:
-        pytest.skip("the ziglang wheel is not installed (pip install ziglang)")
-    return zig
 
 
 def _committed(fmi: int, folder: str) -> Path:
@@ -64,26 +49,12 @@ def _committed(fmi: int, folder: str) -> Path:
 @pytest.fixture(scope="module")
 def masters(tmp_path_factory) -> dict[str, Path]:
     """The master for Windows, aarch64-linux and x86_64-linux (glibc 2.17), built with zig."""
-    zig = _zig()
-    where = tmp_path_factory.mktemp("master")
-    env = {**os.environ}
-    from twin.fmu.compiler import zig_cache_dir
+    from twin.fmu.compiler import zig_command
+    from twin.fmu.platforms import build_masters
 
-    env.setdefault("ZIG_GLOBAL_CACHE_DIR", str(zig_cache_dir()))
-    jobs = {
-        "win64": ["-target", "x86_64-windows-gnu", "-nostdlib", "-lkernel32",
-                  "-Wl,--entry=start", "-o", "master.exe"],
-        "aarch64-linux": ["-target", "aarch64-linux-gnu.2.17", "-ldl", "-o", "master-aarch64"],
-        "linux64": ["-target", "x86_64-linux-gnu.2.17", "-ldl", "-o", "master-x86_64"],
-    }
-    out = {}
-    for name, flags in jobs.items():
-        done = subprocess.run([*zig, "-std=c99", "-O1", "-Wall", "-Wextra", str(MASTER), *flags],
-                              cwd=where, capture_output=True, text=True, timeout=600, env=env,
-                              check=False)
-        assert done.returncode == 0 and not done.stderr.strip(), done.stderr
-        out[name] = where / flags[-1]
-    return out
+    if zig_command() is None:
+        pytest.skip("the ziglang wheel is not installed (pip install ziglang)")
+    return build_masters(tmp_path_factory.mktemp("master"))
 
 
 @pytest.fixture(scope="module")
@@ -99,148 +70,88 @@ def reference(paper):
     return times, inputs, _optimizer_reference(paper, variables, inputs, paper.count)
 
 
-def _text(value: str) -> bytes:
-    data = value.encode() + b"\0"
-    data += b"\0" * (-len(data) % 8)
-    return struct.pack("<I", len(data)) + data
+def _host(folder: str):
+    from twin.fmu.platforms import hosts
+
+    host = hosts()[folder]
+    if host.missing:
+        pytest.skip(f"{folder} cannot run here: {host.missing}")
+    return host
 
 
-def write_job(path: Path, md, library: str, inputs: dict, outputs: list[str], times) -> None:
-    """job.bin for master.c (see its header): every input's row, the outputs to read."""
-    variables = {v.name: v for v in md.modelVariables}
-    ins = list(inputs)
-    rows = (np.column_stack([inputs[n] for n in ins]) if ins
-            else np.zeros((len(times), 0)))
-    token = md.guid if md.fmiVersion.startswith("2") else md.instantiationToken
-    data = b"TWINJOB1" + struct.pack("<5I", int(md.fmiVersion[0]), 0, len(ins), len(outputs),
-                                     len(times))
-    data += struct.pack("<2d", float(times[0]), float(times[1] - times[0]))
-    data += _text(library) + _text(token)
-    for name in ins + outputs:
-        data += struct.pack("<2I", TYPES[variables[name].type], variables[name].valueReference)
-    data += np.ascontiguousarray(rows, dtype="<f8").tobytes()
-    path.write_bytes(data)
+def _check(fmi: int, folder: str, masters, reference, tmp_path, host=None) -> None:
+    """Run the committed FMU's ``folder`` binary on the cross-check input; assert the API's
+    forces and pressures to 1e-8 of the largest, feasible where the API is, no error."""
+    from twin.fmu.platforms import deviation, run_binary
 
-
-def read_result(path: Path) -> np.ndarray:
-    """(rows, 1 + outputs): the worst status of each row's calls, then the values."""
-    data = path.read_bytes()
-    assert data[:8] == b"TWINRES1"
-    rows, count = struct.unpack("<2I", data[8:16])
-    return np.frombuffer(data[16:], dtype="<f8").reshape(rows, count + 1)
-
-
-def _run(command: list[str], where: Path, md, library: str, reference, env=None) -> dict:
-    """Run the master in ``where`` on the cross-check input; the outputs by name."""
+    host = host or _host(folder)
+    fmu = _committed(fmi, folder)
     times, inputs, ref = reference
     outputs = [n for n in ref if n != "feasible"] + ["feasible", "status"]
-    write_job(where / "job.bin", md, library, inputs, outputs, times)
-    done = subprocess.run(command, cwd=where, capture_output=True, text=True, timeout=600,
-                          env={**os.environ, **(env or {})}, check=False)
-    assert done.returncode == 0, f"master exit {done.returncode}: {done.stderr[-2000:]}"
-    result = read_result(where / "result.bin")
-    assert np.all(result[:, 0] <= 1), "a call returned worse than a warning"
-    return dict(zip(outputs, result[:, 1:].T))
-
-
-def _assert_matches_the_api(got: dict, reference) -> None:
-    _, _, ref = reference
+    run = run_binary(fmu, folder, host, masters, tmp_path, inputs, outputs, times)
+    assert np.all(run.status <= 1), "a call returned worse than a warning"
     good = ref["feasible"] == 1.0
     assert good.sum() > 90  # the paper load is held at almost every point
-    np.testing.assert_array_equal(got["feasible"] != 0, good)
+    np.testing.assert_array_equal(run.outputs["feasible"] != 0, good)
     for kind in ("_force", "pressure"):
-        names = [n for n in ref if kind in n and n != "min_supply_pressure"]
-        scale = max(np.abs(ref[n][good]).max() for n in names)
-        worst = max(np.abs(got[n][good] - ref[n][good]).max() for n in names)
-        assert worst <= TOLERANCE * scale, f"{kind}: {worst / scale:.2e} of the largest value"
-
-
-def _unpack(fmu: Path, where: Path) -> Path:
-    with zipfile.ZipFile(fmu) as z:
-        z.extractall(where / "fmu")
-    return where / "fmu"
+        assert deviation(run, ref, kind) <= TOLERANCE, kind
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
 def test_win64_binary_under_wine_gives_the_api_answer(masters, reference, tmp_path, fmi):
     """The Windows DLL, loaded and stepped by the Windows master under wine: forces and
     pressures equal the API's to 1e-8 of the largest."""
-    if not os.access(WINE, os.X_OK):
-        pytest.skip(f"wine is not installed ({WINE}; apt-get install -y wine64)")
-    folder = "win64" if fmi == 2 else "x86_64-windows"
-    fmu = _committed(fmi, folder)
-    md = read_model_description(str(fmu))
-    unpacked = _unpack(fmu, tmp_path)
-    library = next((unpacked / "binaries" / folder).glob("*.dll"))
-    shutil.copy(masters["win64"], tmp_path)
-    got = _run([WINE, "master.exe"], tmp_path, md, "Z:" + str(library).replace("/", "\\"),
-               reference, env={"WINEDEBUG": "-all"})
-    _assert_matches_the_api(got, reference)
+    _check(fmi, "win64" if fmi == 2 else "x86_64-windows", masters, reference, tmp_path)
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
 def test_aarch64_binary_under_qemu_gives_the_api_answer(masters, reference, tmp_path, fmi):
     """The aarch64 .so, loaded by the aarch64 master under qemu-user: the API's answer to
     1e-8 of the largest."""
-    qemu = shutil.which("qemu-aarch64")
-    if qemu is None or not Path("/usr/aarch64-linux-gnu/lib/ld-linux-aarch64.so.1").exists():
-        pytest.skip("qemu-user or the aarch64 C library is missing "
-                    "(apt-get install -y qemu-user libc6-arm64-cross)")
-    fmu = _committed(fmi, "aarch64-linux")
-    md = read_model_description(str(fmu))
-    library = next((_unpack(fmu, tmp_path) / "binaries" / "aarch64-linux").glob("*.so"))
-    shutil.copy(masters["aarch64-linux"], tmp_path)
-    got = _run([qemu, "-L", "/usr/aarch64-linux-gnu", "./master-aarch64"], tmp_path, md,
-               str(library), reference)
-    _assert_matches_the_api(got, reference)
-
-
-def _old_loader() -> Path:
-    loader = OLD_GLIBC / "lib" / "x86_64-linux-gnu" / "ld-linux-x86-64.so.2"
-    if not loader.exists():
-        pytest.skip(f"no older glibc at {OLD_GLIBC} (fmu/old-glibc.sh unpacks Debian 11's 2.31; "
-                    "needs apt-get)")
-    return loader
+    _check(fmi, "aarch64-linux", masters, reference, tmp_path)
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
 def test_linux64_binary_loads_with_debian_11_glibc(masters, reference, tmp_path, fmi):
     """Under the loader and C library of Debian 11 (glibc 2.31), the linux64 binary loads
-    and gives the API's answer; the same sources built by the host's compiler (glibc 2.36
-    here) do not load there: the check can fail."""
-    loader = _old_loader()
+    and gives the API's answer (and natively too)."""
+    from twin.fmu.platforms import native_host, old_glibc_root
+
     folder = "linux64" if fmi == 2 else "x86_64-linux"
-    fmu = _committed(fmi, folder)
-    md = read_model_description(str(fmu))
-    library = next((_unpack(fmu, tmp_path) / "binaries" / folder).glob("*.so"))
-    shutil.copy(masters["linux64"], tmp_path)
-    old = [str(loader), "--library-path", str(loader.parent), "./master-x86_64"]
-    assert (loader.parent / "libc-2.31.so").is_file()  # Debian 11's glibc, not the host's
-    _assert_matches_the_api(_run(old, tmp_path, md, str(library), reference), reference)
+    host = _host(folder)
+    assert (old_glibc_root() / "lib" / "x86_64-linux-gnu" / "libc-2.31.so").is_file()
+    _check(fmi, folder, masters, reference, tmp_path / "old", host)
+    _check(fmi, folder, masters, reference, tmp_path / "native", native_host())
 
 
 def test_the_host_compilers_binary_does_not_load_with_debian_11_glibc(masters, tmp_path):
     """The negative control: the sources compiled by the host's compiler need the host's
     glibc (hypot@GLIBC_2.35, log@GLIBC_2.29 on Debian 12) and dlopen refuses them under 2.31."""
     from twin.fmu.compiler import compile_library
+    from twin.fmu.platforms import write_job
     from twin.fmu.sources import compiled_files, fmi_headers_dir
 
-    loader = _old_loader()
+    host = _host("linux64")
     fmu = _committed(2, "linux64")
     md = read_model_description(str(fmu))
-    unpacked = _unpack(fmu, tmp_path)
-    files = compiled_files(sorted(p.name for p in (unpacked / "sources").iterdir()))
-    library = compile_library([unpacked / "sources" / n for n in files],
-                              [unpacked / "sources"], tmp_path / "host.so",
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(tmp_path / "fmu")
+    sources = tmp_path / "fmu" / "sources"
+    files = compiled_files(sorted(p.name for p in sources.iterdir()))
+    library = compile_library([sources / n for n in files], [sources], tmp_path / "host.so",
                               system_dirs=(fmi_headers_dir(),))
     if _glibc_needed(library) <= (2, 31):
         pytest.skip("this host's glibc is not newer than 2.31: no negative control here")
-    shutil.copy(masters["linux64"], tmp_path)
     write_job(tmp_path / "job.bin", md, str(library), {}, [], [0.0, 0.01])
-    done = subprocess.run([str(loader), "--library-path", str(loader.parent),
-                           "./master-x86_64"], cwd=tmp_path, capture_output=True, text=True,
-                          timeout=60, check=False)
+    done = subprocess.run([*host.prefix, str(masters["linux64"])], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=60, check=False)
     assert done.returncode == 3 and "GLIBC_2.3" in done.stderr, done.stderr
+
+
+def _unpack(fmu: Path, where: Path) -> Path:
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(where / "fmu")
+    return where / "fmu"
 
 
 def _glibc_needed(library: Path) -> tuple[int, ...]:
@@ -264,7 +175,7 @@ def test_linux_binaries_need_nothing_newer_than_glibc_2_17(tmp_path, fmi):
     assert {p.parent.name for p in libraries} >= {"linux64" if fmi == 2 else "x86_64-linux"}
     for library in libraries:
         assert _glibc_needed(library) <= GLIBC_FLOOR, library
-    x86 = [p for p in libraries if p.parent.name in ("linux64", "x86_64-linux")][0]
+    x86 = next(p for p in libraries if p.parent.name in ("linux64", "x86_64-linux"))
     if shutil.which("objdump"):
         dump = subprocess.run(["objdump", "-T", str(x86)], capture_output=True, text=True,
                               check=True).stdout
@@ -286,7 +197,7 @@ def _exports(library: Path) -> list[str] | None:
         out = subprocess.run(["objdump", "-p", str(library)], capture_output=True, text=True,
                              check=True).stdout
         table = out.split("[Ordinal/Name Pointer] Table", 1)[1].split("\n\n", 1)[0]
-        return re.findall(r"\]\s+(\w+)\s*$", table, re.M)
+        return re.findall(r"\]\s+(\w+)\s*$", table, re.MULTILINE)
     tool = shutil.which("llvm-objdump") or next(
         (str(p) for p in sorted(Path("/usr/lib").glob("llvm-*/bin/llvm-objdump"))), None)
     if tool is None:
@@ -295,7 +206,7 @@ def _exports(library: Path) -> list[str] | None:
     for arch in ("x86_64", "arm64"):
         out = subprocess.run([tool, "--macho", "--exports-trie", f"--arch={arch}", str(library)],
                              capture_output=True, text=True, check=False).stdout
-        names += re.findall(r"^0x[0-9A-F]+\s+_(\w+)", out, re.M)
+        names += re.findall(r"^0x[0-9A-F]+\s+_(\w+)", out, re.MULTILINE)
     return names
 
 

@@ -1,6 +1,6 @@
 """The native optimizer FMU under bad, extreme and changing inputs, and its FMU states (issue 11).
 
-Driven call by call through :class:`twin.fmu.slave.Slave` (fmpy's FMU2Slave /
+Driven call by call through :class:`twin.fmu.host.Slave` (fmpy's FMU2Slave /
 FMU3Slave): a doStep that returned an error would raise FmuError there. Checks
 against ``twin.solve`` and against equilibrium (sum of the forces = the wrench).
 """
@@ -14,7 +14,7 @@ import pytest
 
 import twin
 from twin.fmu import build_optimizer_fmu
-from twin.fmu.slave import Slave
+from twin.fmu.host import Slave
 from twin.fmu.variables import STATUS_BAD_INPUT, STATUS_INFEASIBLE, STATUS_OK, WRENCH_NAMES
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -268,12 +268,13 @@ def test_fmu_state_round_trips(fmus, paper, version, code):
     factors = (1.1, 1.0, 0.9) if code == 0 else (1.03, 1.0, 0.9)
     try:
         driver.step(w0 * 1.02)
-        state = slave.fmu.getFMUState()
+        state, t_state = slave.fmu.getFMUState(), driver.t  # a state carries its time
         first, first_capacity = [], []
         for f in factors:
             first.append(driver.step(w0 * f))
             first_capacity.append(capacity())
         slave.fmu.setFMUState(state)
+        driver.t = t_state
         again, again_capacity = [], []
         for f in factors:
             again.append(driver.step(w0 * f))
@@ -287,6 +288,7 @@ def test_fmu_state_round_trips(fmus, paper, version, code):
         blob = slave.fmu.serializeFMUState(state)
         restored = slave.fmu.deserializeFMUState(blob)
         slave.fmu.setFMUState(restored)
+        driver.t = t_state
         assert np.array_equal(driver.step(w0 * factors[0])["forces"], first[0]["forces"])
         with pytest.raises(FMICallException):
             slave.fmu.deserializeFMUState(blob[:-8])  # truncated

@@ -17,7 +17,7 @@ from fmpy import simulate_fmu
 
 import twin
 from twin.fmu import build_optimizer_fmu
-from twin.fmu.slave import reset_fmpy_logger
+from twin.fmu.host import reset_fmpy_logger
 from twin.fmu.variables import WRENCH_NAMES
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -252,39 +252,3 @@ def test_bad_parameter_names_itself_and_the_run_goes_on(built):
     assert (res["status"] == 2).all() and not res["feasible"].any()
     assert np.isfinite(res["clamp_1_force_z"]).all()
     assert any("parameter mu: must be > 0" in m for m in logs)
-
-
-def test_unexpected_exception_is_contained(tmp_path, monkeypatch):
-    """An exception inside a step becomes status 4 and an error message; doStep still returns OK."""
-    from twin.fmu.bindings import Binding
-
-    (tmp_path / "scenario.toml").write_text(EXPERIMENT.read_text())
-
-    class FakeSlave:  # what pythonfmu gives the binding: resources, register_variable, log
-        resources = str(tmp_path)
-
-        def __init__(self):
-            self.variables, self.messages = [], []
-
-        def register_variable(self, var):
-            self.variables.append(var)
-
-        def log(self, message, status):
-            self.messages.append(message)
-
-    slave = FakeSlave()
-    binding = Binding(slave, "optimizer", 2)
-    binding.exit_initialization_mode()
-    assert binding.core.status == 0 and binding.core.feasible
-    forces = list(binding.core.outputs)
-
-    def boom(time_s):
-        raise ZeroDivisionError("injected")
-
-    monkeypatch.setattr(binding.core, "step", boom)
-    assert binding.do_step(0.0, 0.01) is True
-    assert binding.core.status == 4 and not binding.core.feasible
-    assert binding.core.outputs == forces
-    assert any("ZeroDivisionError: injected" in m for m in slave.messages)
-    names = [v.name for v in slave.variables]
-    assert len(names) == len(set(names)) == len(binding.core.variables)

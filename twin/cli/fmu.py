@@ -215,7 +215,7 @@ def _info(fmu: str) -> int:
         return EXIT_BAD_INPUT
     try:
         md = read_model_description(fmu)
-    except Exception as exc:  # fmpy raises bare Exceptions for a bad description
+    except Exception as exc:  # noqa: BLE001 - fmpy raises bare Exceptions for a bad description
         print(f"{fmu}: not a valid FMU: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     print(f"{fmu}: {md.modelName}, FMI {md.fmiVersion}, {len(md.modelVariables)} variables, "

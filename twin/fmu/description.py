@@ -27,13 +27,14 @@ from collections.abc import Sequence
 from .variables import DISPLAY_UNITS, UNITS, Variable
 
 LOG_CATEGORIES = (
-    ("logEvents", "Changes back to normal at info level (\"feasible again\", arms within their "
-                  "limits again); on with loggingOn"),
-    ("logStatusWarning", "Infeasible or non-finite inputs, invalid parameters, no convergence, "
-                         "an arm outside its limits: each change of status or cause"),
-    ("logStatusError", "Misuse of the FMI interface (unknown value reference, wrong type, a "
-                       "step size <= 0, a communication point other than the current time, a "
-                       "corrupted state) and internal errors"),
+    ("logEvents", ("Changes back to normal at info level (\"feasible again\", arms within "
+                   "their limits again); on with loggingOn")),
+    ("logStatusWarning", ("Infeasible or non-finite inputs, invalid parameters, no "
+                          "convergence, an arm outside its limits: each change of status or "
+                          "cause")),
+    ("logStatusError", ("Misuse of the FMI interface (unknown value reference, wrong type, a "
+                        "step size <= 0, a communication point other than the current time, "
+                        "a corrupted state) and internal errors")),
 )
 """The log categories, in the C's bit order (``FMU_LOG_*`` in twin/native/fmu_model.h).
 Warnings and errors are logged from instantiation on, events with ``loggingOn``;

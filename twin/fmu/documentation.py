@@ -30,9 +30,9 @@ OPTIMIZER_NOTES = (
     ("doStep refuses (error, with a message) a step size <= 0 and a communication point "
      "other than the FMU's current time."),
 )
-PLANT_NOTES = ("Outputs in object-frame axes at the end of each step (in Initialization Mode: "
-               "at the start time); no inputs. Parameters whose motions overflow the doubles "
-               "are refused with a warning, the outputs kept.",)
+PLANT_NOTES = (("Outputs in object-frame axes at the end of each step (in Initialization "
+                "Mode: at the start time); no inputs. Parameters whose motions overflow the "
+                "doubles are refused with a warning, the outputs kept."),)
 
 
 def _panels(kind: str, count: int) -> list[tuple[str, list[str], float]]:

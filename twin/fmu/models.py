@@ -14,8 +14,8 @@ import numpy as np
 
 from ..scenario import Scenario
 from . import cfixture, crosscheck
-from .sources import NativeModel, core_files
 from .plant import plant_variables
+from .sources import NativeModel, core_files
 from .variables import optimizer_variables
 
 OPTIMIZER_EXPERIMENT = {"startTime": 0.0, "stopTime": 1.0, "stepSize": 0.01}

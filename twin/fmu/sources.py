@@ -135,7 +135,7 @@ def is_own(name: str) -> bool:
     return name.startswith(FMU_FILES) or name in (GENERATED_HEADER, GENERATED_SOURCE)
 
 
-_SYSTEM_INCLUDE = re.compile(rb"^\s*#\s*include\s*<([^>]+)>", re.M)
+_SYSTEM_INCLUDE = re.compile(rb"^\s*#\s*include\s*<([^>]+)>", re.MULTILINE)
 
 
 def hidden_wrapper(name: str, text: bytes) -> bytes:

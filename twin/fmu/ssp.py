@@ -138,7 +138,7 @@ def system_description(name: str, description: str, optimizer: tuple[Variable, .
                           startConnector=v.name, endElement="optimizer", endConnector=v.name)
     ET.SubElement(root, _q(SSD, "DefaultExperiment"), startTime="0.0",
                   stopTime=repr(float(stop_time)))
-    annotations = ET.SubElement(root, _q(SSC, "Annotations"))
+    annotations = ET.SubElement(root, _q(SSD, "Annotations"))
     annotation = ET.SubElement(annotations, _q(SSC, "Annotation"), type=ANNOTATION)
     ET.SubElement(annotation, _q(TWIN, "Cosim"), stepSize=repr(float(step)),
                   master="Gauss-Seidel: the plant steps first, then the optimizer")
@@ -188,13 +188,13 @@ def write_ssp(scenario_path: str | Path, output: str | Path, fmi: int = 2,
                                                       o_values),
             "resources/plant.ssv": _parameter_set("the plant's defaults", p_values),
         }
-    with atomic_output(output) as target:
-        with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as z:
-            for name in sorted(members):
-                info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
-                info.compress_type = zipfile.ZIP_DEFLATED
-                info.external_attr = 0o644 << 16
-                z.writestr(info, members[name])
+    with atomic_output(output) as target, zipfile.ZipFile(target, "w",
+                                                           zipfile.ZIP_DEFLATED) as z:
+        for name in sorted(members):
+            info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
+            info.compress_type = zipfile.ZIP_DEFLATED
+            info.external_attr = 0o644 << 16
+            z.writestr(info, members[name])
     return output
 
 

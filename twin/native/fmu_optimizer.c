@@ -301,7 +301,8 @@ static fmu_status set_status(fmu_instance *inst, int status, const char *text, d
     else if (cause != m->cause && has_text)
         fmu_log(inst, status == TWIN_FMU_STATUS_ERROR ? FMU_ERROR : FMU_WARNING,
                 status == TWIN_FMU_STATUS_ERROR ? "logStatusError" : "logStatusWarning",
-                "t = %.6g s: %s (status %d, another cause)", time_s, text, status);
+                "t = %.6g s: %s%s", time_s, text,
+                m->cause ? " (the same status, another cause)" : "");
     else if (cause != m->cause)
         fmu_log(inst, FMU_OK, "logEvents", "t = %.6g s: every arm within its limits again "
                 "(status %d)", time_s, status);

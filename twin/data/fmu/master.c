@@ -1,6 +1,6 @@
 /*
  * A plain C co-simulation master for the platform checks of the native FMUs
- * (tests/test_fmu_platforms.py): it loads an FMU's shared library, runs one
+ * (twin.fmu.platforms, tests/test_fmu_platforms.py): it loads an FMU's shared library, runs one
  * job and writes what it read. The same file builds for every platform:
  *
  *   - Windows (x86_64-windows-gnu, run under wine): freestanding, kernel32 only
