@@ -279,7 +279,7 @@ def test_the_vendor_repository_layout_passes_validate_vendor_repo(tmp_path):
     if not all(p.is_file() for p in shipped):
         pytest.skip("fmu/ is not built (run fmu/build.sh)")
     dirs = [d for fmu in shipped for d in export_cross_check(fmu, tmp_path)]
-    assert {d.parts[-5] for d in dirs} >= {"linux64", "win64", "darwin64", "x86_64-windows"}
+    assert {d.parts[-4] for d in dirs} >= {"linux64", "win64", "darwin64", "x86_64-windows"}
     for d in dirs:
         assert all(f.stat().st_size <= 1e6 for f in d.iterdir() if f.suffix != ".fmu")
     command = [sys.executable, "-m", "fmpy.cross_check.validate_vendor_repo", str(tmp_path)]
@@ -287,8 +287,8 @@ def test_the_vendor_repository_layout_passes_validate_vendor_repo(tmp_path):
     assert done.returncode == 0, done.stdout[-3000:]
     assert "0 problems found" in done.stdout
     validated = int(re.search(r"Validated (\d+) FMUs", done.stdout).group(1))
-    assert validated == 6  # paper and plant, FMI 2.0: linux64, win64, darwin64
-    ref = next(d for d in dirs if d.parts[-5] == "linux64" and d.name == "Paper15t")
+    assert validated == len(dirs) == 13  # counted: 4 + 4 FMI 2.0 folders, 5 FMI 3.0
+    ref = next(d for d in dirs if d.parts[-4] == "linux64" and d.name == "Paper15t")
     csv = ref / "Paper15t_ref.csv"
     csv.write_text(csv.read_text().replace("clamp_1_force_x", "no_such_variable", 1))
     broken = subprocess.run(command, capture_output=True, text=True, timeout=600, check=False)
@@ -337,3 +337,36 @@ def test_a_failed_build_leaves_the_old_fmu_and_names_an_unwritable_target(fmus, 
     monkeypatch.undo()
     (tmp_path / "folder.fmu").mkdir()
     assert main(["fmu", "build", str(PAPER), "-o", str(tmp_path / "folder.fmu")]) == 2
+
+
+def test_build_defaults_to_out_and_shows_progress(tmp_path, monkeypatch, capsys):
+    """Without -o the build goes to out/fmu/<name>.fmu (the shipped fmu/ stays untouched), with
+    a progress line per stage on stderr; --quiet prints none."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["fmu", "build", str(EXPERIMENT)]) == 0
+    err = capsys.readouterr().err
+    assert (tmp_path / "out" / "fmu" / "experiment-2t.fmu").is_file()
+    assert "compiling Experiment2t for linux64" in err and "cross-checking" in err
+    assert main(["fmu", "plant", "--quiet"]) == 0
+    assert capsys.readouterr().err == ""
+    assert (tmp_path / "out" / "fmu" / "plant.fmu").is_file()
+    assert main(["fmu", "build", str(EXPERIMENT), "--platforms", "linux64,beos"]) == 2
+    assert "beos" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("verb", ["validate", "info"])
+def test_validate_and_info_refuse_what_is_not_an_fmu(tmp_path, capsys, verb):
+    """A text file, an empty zip and a folder: exit 2 naming the file and why, no traceback."""
+    import zipfile as zf
+
+    text = tmp_path / "notes.fmu"
+    text.write_text("not a zip")
+    empty = tmp_path / "empty.fmu"
+    with zf.ZipFile(empty, "w"):
+        pass
+    for path, why in ((text, "not a zip"), (empty, "without modelDescription.xml"),
+                      (tmp_path, "not a file")):
+        assert main(["fmu", verb, str(path)]) == 2
+        out = capsys.readouterr()
+        said = out.out + out.err
+        assert str(path) in said and why in said and "Traceback" not in said
