@@ -32,7 +32,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("errors", "units", "threads", "io", "validation", "templating", "core"),
-    ("frames", "contact", "grasp", "objective", "arm"),
+    ("frames", "contact", "grasp", "objective", "arm", "wall"),
     ("closure", "problem"),
     ("scenario", "feasibility", "holding", "initial"),
     ("solvers",),
@@ -47,11 +47,12 @@ LAYERS: tuple[tuple[str, ...], ...] = (
 imports from its own layer or the ones below. A top-level module not listed here is reported
 (give it a layer) but fails nothing."""
 
-KNOWN_CIRCLES: tuple[str, ...] = ("twin.fmu",)
+KNOWN_CIRCLES: tuple[str, ...] = ()
 """Packages whose internal circle is known and due to be removed: a circle all of whose
-modules lie inside one of these is reported but does not fail the check. twin/fmu's ring
-(build, native, crosscheck, documentation, models, slave) is being untangled on its own
-branch: DELETE THIS ENTRY (leave the tuple empty) once that branch has landed."""
+modules lie inside one of these is reported but does not fail the check. Empty: twin/fmu's
+ring (build, native, crosscheck, documentation, models, slave) went with the fmu branch's
+merge (its own order: tests/test_fmu_layers.py). Name a package here only while a circle in it
+is being removed on another branch, and empty it when that branch lands."""
 
 
 def module_name(path: Path, root: Path = ROOT) -> str:

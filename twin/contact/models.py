@@ -30,8 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ScenarioError
-from .frames import cross
+from ..errors import ScenarioError
+from ..frames import cross
 
 
 @dataclass(frozen=True)
