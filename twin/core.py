@@ -223,22 +223,58 @@ def _loop(params: np.ndarray) -> tuple[Any, Any, Any, int]:
     return held
 
 
+def _loop_views(y: Any, coupling: Any, out: Any, n: int, size: int, name: str) -> tuple[Any, ...]:
+    """Views of the loop's y (4N), coupling (N) and output (size), checked; the common case
+    (numpy float64 arrays of the right sizes) in one step, the rest through :func:`_view`."""
+    arrays = (y, coupling, out)
+    if all(a.__class__ is np.ndarray and a.dtype is _F64 for a in arrays):
+        try:
+            views = (_from_buffer(_DOUBLES, y, False), _from_buffer(_DOUBLES, coupling, False),
+                     _from_buffer(_DOUBLES, out, True))
+        except ValueError:
+            views = ()
+        if views and len(views[0]) == 4 * n and len(views[1]) == n and len(views[2]) == size:
+            return views
+    return (_view(_DOUBLES, y, _F64, 4 * n, "y", False),
+            _view(_DOUBLES, coupling, _F64, n, "coupling", False),
+            _view(_DOUBLES, out, _F64, size, name, True))
+
+
+_ND = np.ndarray
+_twin_loop_rhs = lib.twin_loop_rhs
+
+
 def loop_rhs(params: np.ndarray, t: float, y: np.ndarray, coupling: np.ndarray,
              f: np.ndarray) -> None:
-    """dy/dt (4N) of the closed loop into f (``twin_loop_rhs``); y (4N), coupling (N) [N]."""
-    _, loop, _, n = _loop(params)
-    lib.twin_loop_rhs(loop, t, _view(_DOUBLES, y, _F64, 4 * n, "y", False),
-                      _view(_DOUBLES, coupling, _F64, n, "coupling", False),
-                      _view(_DOUBLES, f, _F64, 4 * n, "f", True))
+    """dy/dt (4N) of the closed loop into f (``twin_loop_rhs``); y (4N), coupling (N) [N].
+
+    The hottest call of the roll (thousands per simulated second), so the common case (numpy
+    float64 arrays of the right sizes, the last params buffer) is checked in line; anything
+    else goes through the checks that name the argument."""
+    held = _loop_view
+    if held[0] is not params:
+        held = _loop(params)
+    n = held[3]
+    if (y.__class__ is _ND and y.dtype is _F64 and coupling.__class__ is _ND
+            and coupling.dtype is _F64 and f.__class__ is _ND and f.dtype is _F64):
+        try:
+            yv = _from_buffer(_DOUBLES, y, False)
+            cv = _from_buffer(_DOUBLES, coupling, False)
+            fv = _from_buffer(_DOUBLES, f, True)
+        except ValueError:
+            pass
+        else:
+            if len(yv) == 4 * n and len(cv) == n and len(fv) == 4 * n:
+                _twin_loop_rhs(held[1], t, yv, cv, fv)
+                return
+    _twin_loop_rhs(held[1], t, *_loop_views(y, coupling, f, n, 4 * n, "f"))
 
 
 def loop_jacobian(params: np.ndarray, t: float, y: np.ndarray, coupling: np.ndarray,
                   J: np.ndarray) -> None:
     """d rhs / d y (4N x 4N) into J by grouped forward differences (``twin_loop_jacobian``)."""
     _, loop, _, n = _loop(params)
-    lib.twin_loop_jacobian(loop, t, _view(_DOUBLES, y, _F64, 4 * n, "y", False),
-                           _view(_DOUBLES, coupling, _F64, n, "coupling", False),
-                           _view(_DOUBLES, J, _F64, 16 * n * n, "J", True))
+    lib.twin_loop_jacobian(loop, t, *_loop_views(y, coupling, J, n, 16 * n * n, "J"))
 
 
 # --- the forward twin's pads (coulomb.h) -------------------------------------------------
