@@ -69,12 +69,15 @@ class OutputError(TwinError):
     Attributes:
         path: The output, as given.
         reason: Why, in plain words (the operating system's reason included).
+        option: The command-line option that named it (``--json``), or None.
     """
 
-    def __init__(self, path, reason: str):
+    def __init__(self, path, reason: str, option: str | None = None):
         self.path = str(path)
         self.reason = reason
-        super().__init__(f"{self.path}: {reason}")
+        self.option = option
+        where = f"{self.path} ({option})" if option else self.path
+        super().__init__(f"{where}: {reason}")
 
 
 class ArmInputError(TwinError, ValueError):

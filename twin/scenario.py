@@ -18,8 +18,6 @@ from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import (
-    BaseModel,
-    ConfigDict,
     Field,
     ValidationError,
     field_validator,
@@ -29,9 +27,18 @@ from pydantic import (
 from .contact import contact_model
 from .errors import ClampSpacingError, ScenarioError
 from .frames import ContactFrames, ring_frames
+from .io import MAX_NESTING
 from .problem import ForceProblem
 from .validation import FieldError as _FieldError
-from .validation import field_name, located, reason
+from .validation import (
+    StrictTable,
+    check_name,
+    field_name,
+    located,
+    parse_field_path,
+    reason,
+    show,
+)
 
 MU_MAX = 3.0
 """Largest friction coefficient accepted: felt or rubber on steel is 0.2 to 1.5."""
@@ -68,8 +75,8 @@ Weight = Annotated[float, Field(strict=True, ge=WEIGHT_RANGE[0], le=WEIGHT_RANGE
                                 allow_inf_nan=False)]
 
 
-class _Table(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+class _Table(StrictTable):
+    """A scenario table: unknown fields refused, strict numbers (:class:`StrictTable`)."""
 
 
 def _length_check(names: str):
@@ -104,8 +111,9 @@ class Part(_Table):
     def _deviation_smaller_than_radius(self):
         if abs(self.radius_deviation_m) >= MAX_DEVIATION_SHARE * self.radius_m:
             raise ValueError(
-                f"radius_deviation_m = {self.radius_deviation_m:g} m is not a tolerance on a "
-                f"{self.radius_m:g} m radius (at most {MAX_DEVIATION_SHARE:.0%} of it either way)"
+                f"radius_deviation_m = {show(self.radius_deviation_m)} m is not a tolerance on "
+                f"a {show(self.radius_m)} m radius (at most {MAX_DEVIATION_SHARE:.0%} of it "
+                "either way)"
             )
         return self
 
@@ -117,9 +125,14 @@ class Clamp(_Table):
         float, Field(strict=True, ge=-720.0, le=720.0, allow_inf_nan=False)
     ] = Field(description="Angle about X0 from +Y0 towards +Z0 [deg], -720 to 720")
     axial_m: Length = Field(0.0, description="Position along X0 [m]")
-    name: str | None = Field(None, description="Name (default clamp_<number>)")
+    name: str | None = Field(None, description="Name (default clamp_<number>), unique")
     radius_deviation_m: Length = Field(0.0, description="Local radius deviation at this clamp [m]")
     arm: dict[str, Any] = Field(default_factory=dict, description="Arm parameters for this clamp")
+
+    @field_validator("name")
+    @classmethod
+    def _printable(cls, name: str | None) -> str | None:
+        return None if name is None else check_name(name, "name")
 
 
 class Fixture(_Table):
@@ -139,12 +152,12 @@ class Fixture(_Table):
     def _physical_mu(cls, mu: float) -> float:
         if mu <= 0:
             raise ValueError(
-                f"must be > 0 (got {mu:g}): a clamp needs friction to carry tangential load"
+                f"must be > 0 (got {show(mu)}): a clamp needs friction to carry tangential load"
             )
         if mu > MU_MAX:
             raise ValueError(
-                f"{mu:g} is not a physical friction coefficient for a clamp pad "
-                f"(at most {MU_MAX:g})"
+                f"{show(mu)} is not a physical friction coefficient for a clamp pad "
+                f"(at most {show(MU_MAX)})"
             )
         return mu
 
@@ -207,6 +220,21 @@ class Scenario(_Table):
         return self
 
     @model_validator(mode="after")
+    def _unique_clamp_names(self):
+        first: dict[str, int] = {}
+        for i, name in enumerate(self.clamp_names):
+            if name in first:
+                j = first[name]
+                default = "" if self.fixture.clamps[j].name else " (its default name)"
+                raise _FieldError(
+                    f"fixture.clamps[{i}].name",
+                    f"{name!r} is already the name of fixture.clamps[{j}]{default}: clamp names "
+                    "must be unique (they label table columns, recordings and FMU variables)",
+                )
+            first[name] = i
+        return self
+
+    @model_validator(mode="after")
     def _local_radius_positive(self):
         part = self.part
         for i, clamp in enumerate(self.fixture.clamps):
@@ -214,7 +242,8 @@ class Scenario(_Table):
             if abs(local - part.radius_m) >= MAX_DEVIATION_SHARE * part.radius_m:
                 raise _FieldError(
                     f"fixture.clamps[{i}].radius_deviation_m",
-                    f"gives a local radius of {local:g} m on a {part.radius_m:g} m part: not a "
+                    f"gives a local radius of {local:g} m on a {show(part.radius_m)} m part: "
+                    "not a "
                     f"tolerance (at most {MAX_DEVIATION_SHARE:.0%} of the radius either way, "
                     "part and clamp deviations together)",
                 )
@@ -284,31 +313,32 @@ class Scenario(_Table):
 
 
 def _set_path(data: dict, path: str, value: Any) -> None:
+    """Set the dotted field ``path`` (:func:`twin.validation.parse_field_path`) in ``data``."""
     node: Any = data
-    parts = _split_path(path)
+    parts = parse_field_path(path)
+    where = ""
     for key in parts[:-1]:
-        try:
-            node = node[key]
-        except (KeyError, IndexError, TypeError):
-            raise ScenarioError(path, "no such field in the scenario") from None
-    try:
-        node[parts[-1]] = value
-    except (IndexError, TypeError):
-        raise ScenarioError(path, "no such field in the scenario") from None
+        node = _child(node, key, path, where)
+        where += f"[{key}]" if isinstance(key, int) else (f".{key}" if where else key)
+    last = parts[-1]
+    if isinstance(last, int):
+        _child(node, last, path, where)  # the index must exist
+    elif not isinstance(node, dict):
+        raise ScenarioError(path, f"no such field in the scenario ({where} is not a table)")
+    node[last] = value
 
 
-def _split_path(path: str) -> list:
-    parts: list = []
-    for piece in path.split("."):
-        while "[" in piece:
-            head, rest = piece.split("[", 1)
-            if head:
-                parts.append(head)
-            index, piece = rest.split("]", 1)
-            parts.append(int(index))
-        if piece:
-            parts.append(piece)
-    return parts
+def _child(node: Any, key: str | int, path: str, where: str) -> Any:
+    if isinstance(key, int):
+        if not isinstance(node, list):
+            raise ScenarioError(path, f"no such field in the scenario ({where} is not a list)")
+        if key >= len(node):
+            raise ScenarioError(path, f"no such field in the scenario ({where} has {len(node)} "
+                                      f"entries, numbered 0 to {len(node) - 1})")
+        return node[key]
+    if not isinstance(node, dict) or key not in node:
+        raise ScenarioError(path, "no such field in the scenario")
+    return node[key]
 
 
 def scenario_from_dict(data: dict, source: str = "scenario") -> Scenario:
@@ -361,8 +391,8 @@ def _check_clamp_spacing(scenario: Scenario) -> None:
         )
 
 
-MAX_NESTING = 16
-"""Deepest nesting of tables and arrays in a scenario (the schema needs 4)."""
+_LARGEST_INT = 10**300
+"""Larger integers cannot become floats (about 1.8e308) and are no physical value."""
 
 
 def _reject_nonfinite(data: Any, root: str) -> None:
@@ -374,6 +404,9 @@ def _reject_nonfinite(data: Any, root: str) -> None:
             raise ScenarioError(path, f"nests arrays or tables more than {MAX_NESTING} deep")
         if isinstance(node, float) and not math.isfinite(node):
             raise ScenarioError(path or "scenario", f"must be a finite number (got {node!r})")
+        if isinstance(node, int) and not isinstance(node, bool) and abs(node) > _LARGEST_INT:
+            raise ScenarioError(path or "scenario", f"must be a finite number (an integer of "
+                                f"{len(str(abs(node)))} digits is beyond any number twin reads)")
         if isinstance(node, dict):
             stack += [(v, f"{path}.{k}" if path else str(k), depth + 1) for k, v in node.items()]
         elif isinstance(node, list):

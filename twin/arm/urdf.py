@@ -17,6 +17,7 @@ from __future__ import annotations
 from importlib import resources
 from string import Template
 from xml.etree import ElementTree
+from xml.sax.saxutils import escape
 
 import numpy as np
 import pinocchio as pin
@@ -37,6 +38,18 @@ PAD_PLATE_M = 0.012  # steel plate behind the felt
 CYLINDER_WALL_M = 0.012  # body radius = bore / 2 + wall
 CYLINDER_BODY_OF_BORE = (1.6, 0.06)  # body length = 1.6 bore + 0.06 m
 ROD_OF_BORE = (0.5, 0.04)  # free rod length = 0.5 bore + 0.04 m (plus 0.02 m inside the body)
+
+
+def xml_attribute(text: str) -> str:
+    """``text`` as the value of a double-quoted XML attribute: ``& < > "`` escaped, and the
+    characters XML 1.0 cannot carry at all (controls, lone surrogates) replaced by ``?``."""
+    clean = "".join(c if _xml_char(c) else "?" for c in str(text))
+    return escape(clean, {'"': "&quot;"})
+
+
+def _xml_char(c: str) -> bool:
+    o = ord(c)
+    return o in (0x9, 0xA, 0xD) or 0x20 <= o <= 0xD7FF or 0xE000 <= o <= 0xFFFD or o >= 0x10000
 
 
 def _num(x: float) -> str:
@@ -113,7 +126,7 @@ def arm_urdf(
     a, b = _PAD_SIDE_M
     rated = p.rated_force_N or p.efficiency * p.rated_pressure_Pa * np.pi * p.bore_m**2 / 4
     return template().substitute(
-        name=name,
+        name=xml_attribute(name),
         mount_xyz=_vec(pivot_m),
         mount_rpy=_vec(pin.rpy.matrixToRpy(np.asarray(rotation, dtype=float))),
         swing_axis=_vec((-h, 0, 0)),

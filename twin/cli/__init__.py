@@ -10,12 +10,28 @@ cannot be held, 130 interrupted.
 
 from __future__ import annotations
 
-import argparse
-import importlib
+import os
+import signal
 import sys
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import argparse
 
 EXIT_OK, EXIT_NOT_CONVERGED, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
 EXIT_INTERRUPTED = 130
+
+
+def _interrupted_at_start_up(signum, frame):
+    """Ctrl-C while the program starts (imports, before main's own handling): one line, 130."""
+    sys.stderr.write("twin: interrupted\n")
+    os._exit(EXIT_INTERRUPTED)
+
+
+_PROCESSES = sys.modules.get("multiprocessing")  # a study's worker imports this module too
+if (sys.argv[:1] == ["-m"] or os.path.basename(sys.argv[0] if sys.argv else "") == "twin") and (
+        _PROCESSES is None or _PROCESSES.parent_process() is None):
+    signal.signal(signal.SIGINT, _interrupted_at_start_up)  # the program, not a library user
 
 VERBS: dict[str, tuple[str, str]] = {
     "demo": ("demo", "the paper's example end to end (forces, pressures, recording, FMU)"),
@@ -34,6 +50,9 @@ VERBS: dict[str, tuple[str, str]] = {
 
 def build_parser(verb: str | None = None) -> argparse.ArgumentParser:
     """The parser; the full sub-parser only for ``verb`` (the others are listed by name)."""
+    import argparse
+    import importlib
+
     parser = argparse.ArgumentParser(
         prog="twin", description="Digital twin of a ring pneumatic fixture."
     )
@@ -56,9 +75,14 @@ def main(argv: list[str] | None = None) -> int:
     from ..errors import InfeasibleLoad, OutputError, ScenarioError, TwinError
 
     argv = sys.argv[1:] if argv is None else argv
+    if signal.getsignal(signal.SIGINT) is _interrupted_at_start_up:
+        signal.signal(signal.SIGINT, signal.default_int_handler)  # KeyboardInterrupt from here
     try:
         verb = _verb(argv)
         args = build_parser(verb if verb in VERBS else None).parse_args(argv)
+        from ..io import plan_outputs
+
+        plan_outputs(args)  # every output validated before anything is written
         return args.run(args)
     except ScenarioError as exc:
         print(f"twin: bad input: {exc}", file=sys.stderr)

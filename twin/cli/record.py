@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 
-from . import EXIT_BAD_INPUT, EXIT_NOT_CONVERGED, EXIT_OK
+from . import EXIT_NOT_CONVERGED, EXIT_OK
 
 
 def add_parser(subparsers) -> None:
@@ -50,12 +50,12 @@ def add_parser(subparsers) -> None:
 def _render(args, items) -> int:
     from pathlib import Path
 
+    from ..errors import ScenarioError
     from ..record.shipped import render
 
     missing = [i.file for i in items if not (Path(args.out) / i.file).is_file()]
-    if missing:
-        print(f"twin: bad input: --out: no {', '.join(missing)} in {args.out} (run twin record)")
-        return EXIT_BAD_INPUT
+    if missing:  # main prints it on stderr, exit 2
+        raise ScenarioError("--out", f"no {', '.join(missing)} in {args.out} (run twin record)")
     for path in render(items, Path(args.out), Path(args.screenshots)):
         print(f"{path}: {path.stat().st_size / 1024:.0f} KiB")
     return EXIT_OK
@@ -73,8 +73,9 @@ def run(args: argparse.Namespace) -> int:
         return _render(args, items)
     scenarios = Path(args.scenarios)
     if not scenarios.is_dir():
-        print(f"twin: bad input: --scenarios: no folder {scenarios} (run from the project root)")
-        return EXIT_BAD_INPUT
+        from ..errors import ScenarioError
+
+        raise ScenarioError("--scenarios", f"no folder {scenarios} (run from the project root)")
     converged = True
     with tqdm(items, unit="recording", desc="twin record") as bar:
         for item in bar:

@@ -47,15 +47,18 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ..errors import ScenarioError
+    from ..io import Output, check_output
     from ..study import load_study, run_study
-    from ..study.report import finish, summary_lines
+    from ..study.report import finish, inside, summary_lines
 
     if args.workers < 1:
         raise ScenarioError("--workers", f"must be at least 1 (got {args.workers})")
     if args.chunk_size is not None and args.chunk_size < 1:
         raise ScenarioError("--chunk-size", f"must be at least 1 (got {args.chunk_size})")
     study = load_study(args.study)
-    out = Path(args.out) if args.out else Path("results") / study.name
+    out = Path(args.out) if args.out else inside(Path("results"), study.name)
+    if not args.out:
+        check_output(Output("--out", str(out), "folder"))  # the default: results/<name>
     result = run_study(
         study,
         out,

@@ -24,16 +24,17 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import ConfigDict, Field, model_validator
 
 from ..forward.options import validate_table
+from ..validation import StrictTable
 
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 
 
-class _Table(BaseModel):
+class _Table(StrictTable):  # strict numbers, as in [part]
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 

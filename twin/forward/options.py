@@ -20,12 +20,12 @@ from typing import Annotated
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ..errors import ScenarioError
-from ..validation import field_name, reason
+from ..validation import StrictTable, field_name, reason
 
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 
 
-class ForwardOptions(BaseModel):
+class ForwardOptions(StrictTable):  # strict numbers, as in [part]
     """Options of the forward statics (all optional)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)

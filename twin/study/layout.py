@@ -21,6 +21,7 @@ import pandas as pd
 from scipy.optimize import minimize
 
 from ..errors import ScenarioError
+from ..validation import parse_field_path
 from .cases import Chunk
 from .derived import apply_fixture
 from .spec import Study
@@ -128,7 +129,7 @@ def search_layout(study: Study, table: pd.DataFrame) -> dict:
     for v in params:
         try:
             base_point[v.column] = float(eval_field(study.base, v.field))
-        except (KeyError, IndexError, TypeError, ValueError):
+        except (KeyError, IndexError, TypeError, ValueError, ScenarioError):
             base_point = None
             break
     if base_point is not None:
@@ -206,6 +207,6 @@ def _refine(
 def eval_field(scenario, field: str):
     """The value of a dotted field of a scenario (``fixture.clamps[0].angle_deg``)."""
     node = scenario.model_dump()
-    for piece in field.replace("]", "").replace("[", ".").split("."):
-        node = node[int(piece)] if isinstance(node, list) else node[piece]
+    for piece in parse_field_path(field):
+        node = node[piece]
     return node

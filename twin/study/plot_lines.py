@@ -124,7 +124,7 @@ def plot_tolerance(study, table, summary, fig):
                     floats(rows[col]) * factor,
                     ls=styles[g % 4],
                     color=f"C{c}",
-                    label=col.split(".")[0] if g == 0 else None,
+                    label=col.rsplit(".", 1)[0] if g == 0 else None,
                 )
     axes[0].set_ylabel(f"{nice(peak)} [{'bar' if peak.endswith('Pa') else 'kN'}]")
     if others:

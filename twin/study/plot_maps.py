@@ -16,7 +16,7 @@ def plot_clamp_failure(study, table, summary, fig):
         if clamp_columns(table, "pressure_Pa")
         else ("normal_N", KN, "kN")
     )
-    clamps = [c.split(".")[0] for c in clamp_columns(table, quantity)]
+    clamps = [c.rsplit(".", 1)[0] for c in clamp_columns(table, quantity)]
     failed = sorted(table[col].unique())
     grid = np.full((len(failed), len(clamps)), np.nan)
     held = []

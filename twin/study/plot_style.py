@@ -41,7 +41,7 @@ def per_clamp(ax, table, x, quantity, scale, ylabel):
         return
     xs = floats(table[x])
     for c in cols:
-        ax.plot(xs, floats(table[c]) / scale, lw=1.2, label=c.split(".")[0])
+        ax.plot(xs, floats(table[c]) / scale, lw=1.2, label=c.rsplit(".", 1)[0])
     peak = np.nanmax(np.stack([floats(table[c]) for c in cols]), axis=0) / scale
     ax.plot(xs, peak, color="k", lw=2.2, ls="--", label="peak")
     ax.set_ylabel(ylabel)

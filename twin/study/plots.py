@@ -10,8 +10,10 @@ from __future__ import annotations
 from pathlib import Path
 
 import pandas as pd
+from matplotlib import rc_context
 from matplotlib.figure import Figure
 
+from ..io import save_figure
 from .kinds import extension
 from .plot_lines import plot_friction, plot_rolling, plot_sweep, plot_tolerance
 from .plot_maps import plot_clamp_failure, plot_layout
@@ -29,14 +31,15 @@ PLOTS = {
 
 
 def plot_study(study: Study, table: pd.DataFrame, summary: dict, path: str | Path) -> Path:
-    """Draw the study type's figure and write it as PNG."""
-    fig = Figure(figsize=(9, 6.5), layout="constrained")
-    kind = extension(study.type)
-    draw = PLOTS[study.type] if kind is None else kind.plot
-    draw(study, table, summary, fig)
-    title = study.file.study.description or study.name
-    fig.suptitle(title, fontsize=10)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    return path
+    """Draw the study type's figure and write it (its type from the suffix, atomically).
+
+    Text is drawn as given (no mathtext): a clamp name or label with ``$`` is not a formula.
+    """
+    with rc_context({"text.parse_math": False}):
+        fig = Figure(figsize=(9, 6.5), layout="constrained")
+        kind = extension(study.type)
+        draw = PLOTS[study.type] if kind is None else kind.plot
+        draw(study, table, summary, fig)
+        title = study.file.study.description or study.name
+        fig.suptitle(title, fontsize=10)
+        return save_figure(fig, path, dpi=110)

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-import json
+import os
 from pathlib import Path
 
 import numpy as np
 
-from ..io import atomic_write_text
+from ..errors import ScenarioError
+from ..io import atomic_write_text, dumps_json_indented
 from ..templating import render
 from .kinds import extension
 from .plots import plot_study
@@ -22,6 +23,19 @@ def _json_default(value):
     return str(value)
 
 
+def inside(out: Path, relative: str | Path, field: str = "study.name") -> Path:
+    """``out / relative``, refused unless it stays inside ``out`` (a study writes nowhere else).
+
+    Raises:
+        ScenarioError: naming ``field``, the path that would leave ``out``.
+    """
+    path = Path(out) / relative
+    root = Path(os.path.abspath(out))
+    if not Path(os.path.abspath(path)).is_relative_to(root):
+        raise ScenarioError(field, f"would write {path}, outside the results folder {out}")
+    return path
+
+
 def finish(run: StudyRun, figure: str | Path | None = None) -> dict:
     """Write ``OUT/summary.json``, ``OUT/<name>.png`` (and ``figure`` if given) and recordings.
 
@@ -32,16 +46,16 @@ def finish(run: StudyRun, figure: str | Path | None = None) -> dict:
     out = run.out
     files = []
     if out is not None:
-        files.append(plot_study(run.study, run.table, summary, out / f"{run.study.name}.png"))
-        files += record_cases(run.study, run.table, out / "recordings")
+        own = inside(out, f"{run.study.name}.png")
+        files.append(plot_study(run.study, run.table, summary, own))
+        files += record_cases(run.study, run.table, inside(out, "recordings"))
     if figure is not None:
         files.append(plot_study(run.study, run.table, summary, figure))
     summary["files"] = [str(f) for f in files]
     summary["stage_seconds"] = {k: round(v, 4) for k, v in run.stage_seconds.items()}
     if out is not None:
-        atomic_write_text(
-            out / "summary.json", json.dumps(summary, indent=2, default=_json_default) + "\n"
-        )
+        atomic_write_text(inside(out, "summary.json"),
+                          dumps_json_indented(summary, default=_json_default))
     return summary
 
 

@@ -11,10 +11,12 @@ chunks of ``run.chunk_size`` (default 1000), not one by one.
 from __future__ import annotations
 
 import multiprocessing
+import signal
 import time
 from collections import defaultdict
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -69,17 +71,70 @@ WORKER_MODULES = ("twin.study.worker", "twin.study.warmup")
 """Imported by the process pool's fork server once, before the workers start."""
 
 
+def _start_fork_server() -> None:
+    """Start the fork server with Ctrl-C ignored, so that it and every worker it forks inherit
+    that: a Ctrl-C in the terminal then interrupts this process only (one line, exit 130),
+    which stops the workers itself (:func:`_stop_workers`), and no worker prints a traceback."""
+    from multiprocessing import forkserver
+
+    try:
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # not the main thread: signals are not ours to set
+        forkserver.ensure_running()
+        return
+    try:
+        forkserver.ensure_running()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+@contextmanager
+def _interrupt_deferred():
+    """Hold a Ctrl-C back until the block ends (then raise it), so that the workers the block
+    starts are all known to the pool and stopped with it: a worker started after the run let
+    go of the pool would print a traceback, reading a pool that is gone."""
+    pending = []
+    try:
+        previous = signal.signal(signal.SIGINT, lambda signum, frame: pending.append(signum))
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if pending:
+            raise KeyboardInterrupt
+
+
+def _stop_workers(pool: ProcessPoolExecutor) -> None:
+    """Terminate the pool's workers now (an interrupted or failed run does not wait for
+    their chunks)."""
+    for process in list((getattr(pool, "_processes", None) or {}).values()):
+        try:
+            process.terminate()
+        except (OSError, ValueError, AttributeError):
+            pass  # gone already
+
+
 def _processes(chunks: list[Chunk], workers: int) -> Iterator:
     context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(list(WORKER_MODULES))
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=warm) as pool:
-        futures = [pool.submit(solve_chunk, c) for c in chunks]
-        try:
-            for future in as_completed(futures):
-                yield future.result()
-        finally:
-            for future in futures:
-                future.cancel()
+    _start_fork_server()
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=warm)
+    futures = []
+    try:
+        with _interrupt_deferred():  # submit starts the workers
+            futures = [pool.submit(solve_chunk, c) for c in chunks]
+        for future in as_completed(futures):
+            yield future.result()
+    except BaseException:  # KeyboardInterrupt, GeneratorExit (the caller stopped), an error
+        for future in futures:
+            future.cancel()
+        _stop_workers(pool)
+        raise
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _dask(chunks: list[Chunk], scheduler, workers: int) -> Iterator:

@@ -18,16 +18,22 @@ Every error is a :class:`~twin.errors.ScenarioError` naming the field
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import Field, ValidationError, field_validator, model_validator
 
 from ..errors import ScenarioError
-from ..validation import field_name, reason
+from ..validation import FieldError, StrictTable, check_name, field_name, located, reason
 from .kinds import EXTENSIONS
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 Value = bool | int | float | str
+_At = FieldError  # a cross-field error, with the field it belongs to
+
+MAX_CASES = 2**20
+"""Most cases a study may have (1,048,576, a Sobol sample of 2^20): checked on the file,
+before any case table is built; a larger sweep is several studies."""
 
 BUILT_IN_TYPES = ("rolling", "friction", "clamp-failure", "tolerance", "layout", "sweep")
 STUDY_TYPES = (*BUILT_IN_TYPES, *EXTENSIONS)
@@ -35,8 +41,8 @@ STUDY_TYPES = (*BUILT_IN_TYPES, *EXTENSIONS)
 types of :mod:`twin.study.kinds`."""
 
 
-class _Table(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+class _Table(StrictTable):
+    """A study table: unknown fields refused, strict numbers (:class:`StrictTable`)."""
 
 
 class Grid(_Table):
@@ -44,7 +50,7 @@ class Grid(_Table):
 
     start: Finite
     stop: Finite
-    num: int | None = Field(None, ge=1)
+    num: int | None = Field(None, ge=1, le=MAX_CASES)
     step: Finite | None = Field(None, gt=0)
 
     @model_validator(mode="after")
@@ -53,9 +59,18 @@ class Grid(_Table):
             raise ValueError("give exactly one of num and step")
         if self.stop < self.start:
             raise ValueError(f"stop ({self.stop:g}) must not be below start ({self.start:g})")
-        if self.step is not None and (self.stop - self.start) / self.step > 1e6:
-            raise ValueError(f"step {self.step:g} gives more than a million values")
+        if self.step is not None and not (self.stop - self.start) / self.step < MAX_CASES:
+            raise FieldError("step", f"{self.step:g} from {self.start:g} to {self.stop:g} gives "
+                                     f"more than {MAX_CASES} values (a study has at most "
+                                     f"{MAX_CASES} cases)")
         return self
+
+    @property
+    def count(self) -> int:
+        """How many values the grid has (:func:`twin.study.cases.grid_values`)."""
+        if self.num is not None:
+            return self.num
+        return math.floor((self.stop - self.start) / self.step * (1 + 1e-12) + 1e-9) + 1
 
 
 class Link(_Table):
@@ -93,12 +108,19 @@ class Variable(_Table):
     def column(self) -> str:
         return self.name or self.field
 
+    @property
+    def count(self) -> int | None:
+        """Values of a listed or gridded variable; None for a ranged one (the sample's n)."""
+        if self.values is not None:
+            return len(self.values)
+        return None if self.grid is None else self.grid.count
+
 
 class Sample(_Table):
     """Quasi-random sample of the ranged variables (scipy.stats.qmc)."""
 
     method: Literal["sobol", "halton", "lhs"] = "sobol"
-    n: int = Field(ge=1, description="Number of sample points")
+    n: int = Field(ge=1, le=MAX_CASES, description="Number of sample points")
     seed: int = 0
     scramble: bool = True
 
@@ -157,7 +179,7 @@ class Record(_Table):
 class Header(_Table):
     """The ``[study]`` table."""
 
-    name: str = Field(min_length=1)
+    name: str = Field(min_length=1, description="One file name: results/<name>, <name>.png")
     type: Literal[STUDY_TYPES] = "sweep"
     description: str = ""
     scenario: str = Field(description="Base scenario TOML, relative to the study file")
@@ -165,6 +187,11 @@ class Header(_Table):
         default_factory=dict, description="Dotted fields set on the base"
     )
     assumptions: list[str] = Field(default_factory=list)
+
+    @field_validator("name")
+    @classmethod
+    def _one_file_name(cls, name: str) -> str:
+        return check_name(name, "study.name", file_name=True)
 
 
 class StudyFile(_Table):
@@ -194,6 +221,14 @@ class StudyFile(_Table):
             )
         if self.sample is not None and not ranged:
             raise _At("sample", "no variable has a range to sample")
+        total = self.sample.n if ranged else 1
+        for i, v in enumerate(self.variables):
+            if v.count is not None:
+                total *= v.count
+                if total > MAX_CASES:
+                    raise _At(f"variables[{i}]", f"{v.column!r} brings the study to "
+                              f"{total:.3g} cases (more with the variables after it); a study "
+                              f"has at most {MAX_CASES} cases: split it, or sample ranges")
         if self.study.type == "layout" and self.search is None:
             raise _At("search", "a layout study needs a [search] table (objective, load_cases)")
         if self.search is not None:
@@ -211,23 +246,17 @@ class StudyFile(_Table):
         return self
 
 
-class _At(ValueError):
-    """A cross-field error raised inside a validator, with the field it belongs to."""
-
-    def __init__(self, field: str, reason: str):
-        self.field, self.reason = field, reason
-        super().__init__(reason)
-
-
 def parse_study(data: dict) -> StudyFile:
     """Validate a parsed study file; raises ScenarioError naming the first bad field."""
     try:
         return StudyFile.model_validate(data)
     except ValidationError as exc:
         first = exc.errors()[0]
-        cause = first.get("ctx", {}).get("error")
-        if isinstance(cause, _At):
-            raise ScenarioError(cause.field, cause.reason) from exc
+        cause = located(first)
+        if cause is not None:  # raised by a validator: its field, relative to the table's
+            at = field_name(first["loc"], root="")
+            raise ScenarioError(f"{at}.{cause.field}" if at else cause.field,
+                                cause.reason) from exc
         why = reason(first)
         if first["loc"] and first["loc"][-1] in ("bool", "int", "float", "str"):
             why = f"must be a number, a string or a boolean (got {first.get('input')!r})"

@@ -17,6 +17,7 @@ from pathlib import Path
 
 from ..errors import ClampSpacingError, ScenarioError
 from ..scenario import Scenario, load_scenario
+from ..validation import parse_field_path
 from .derived import DERIVED, apply_fixture
 from .schema import StudyFile, Variable, parse_study
 
@@ -83,6 +84,13 @@ def _extremes(v: Variable) -> list:
     return list(v.range)
 
 
+def _check_path(path: str, where: str) -> None:
+    try:
+        parse_field_path(path)
+    except ScenarioError as exc:
+        raise ScenarioError(where, f"{path!r} {exc.reason}") from None
+
+
 def check_variables(study_file: StudyFile, base: Scenario) -> None:
     """Each variable's field exists and its extreme values give a valid scenario."""
     links = {
@@ -104,6 +112,10 @@ def check_variables(study_file: StudyFile, base: Scenario) -> None:
                 f"{v.field!r} is neither a dotted scenario field nor a derived "
                 f"variable (known: {known})",
             )
+        else:
+            _check_path(v.field, where)
+        for j, link in enumerate(v.links):
+            _check_path(link.field, f"variables[{i}].links[{j}].field")
         for value in _extremes(v):
             try:
                 apply_fixture(base, {v.field: value}, {v.field: links[v.field]})

@@ -33,7 +33,7 @@ import pyarrow as pa
 import pyarrow.csv as pa_csv
 
 from ..errors import OutputError, ScenarioError
-from ..io import atomic_output, atomic_write_text
+from ..io import atomic_output, atomic_write_text, dumps_json_indented
 
 
 class ResultStore:
@@ -50,9 +50,30 @@ class ResultStore:
         return self.root / "manifest.json"
 
     def manifest(self) -> dict | None:
-        if not self.manifest_path.exists():
+        """The stored manifest, None if there is none.
+
+        Raises:
+            ScenarioError: naming ``--out``: the manifest is damaged (not a JSON object).
+        """
+        path = self.manifest_path
+        if not path.exists() and not path.is_symlink():
             return None
-        return json.loads(self.manifest_path.read_text(encoding="utf-8"))
+        try:
+            data = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, ValueError) as exc:
+            raise self._damaged(path, exc) from None
+        if not isinstance(data, dict):
+            raise self._damaged(path, ValueError("not a JSON object"))
+        return data
+
+    def _damaged(self, path: Path, exc: Exception) -> ScenarioError:
+        why = getattr(exc, "strerror", None) or str(exc).splitlines()[0][:200] or type(exc).__name__
+        return ScenarioError(
+            "--out",
+            f"the results store {self.root} is damaged: {path} cannot be read ({why}); "
+            "rerun with --restart to start the study over (its stored results are discarded), "
+            "or give another --out",
+        )
 
     def open(self, manifest: dict, cases: pd.DataFrame, restart: bool = False) -> None:
         """Create the store, or check that it belongs to this study (``restart`` wipes it).
@@ -62,9 +83,11 @@ class ResultStore:
         Raises:
             ScenarioError: ``--out`` is not a directory, belongs to another study, or is busy.
         """
+        if not restart and self.root.is_dir():
+            self.manifest()  # a damaged store is refused before anything in it is touched
         self._take_lock()
         try:
-            old = self.manifest()
+            old = self._manifest_or_restart(restart)
             foreign = old is not None and old.get("fingerprint") != manifest["fingerprint"]
             if foreign and not restart:
                 raise ScenarioError(
@@ -74,13 +97,37 @@ class ResultStore:
                     "study",
                 )
             if restart or foreign:
-                shutil.rmtree(self.chunks, ignore_errors=True)
-            self.chunks.mkdir(parents=True, exist_ok=True)
-            atomic_write_text(self.manifest_path, json.dumps(manifest, indent=2) + "\n")
+                if self.chunks.is_dir() and not self.chunks.is_symlink():
+                    shutil.rmtree(self.chunks, ignore_errors=True)
+                elif self.chunks.exists() or self.chunks.is_symlink():
+                    self.chunks.unlink()
+            if not self.chunks.is_dir():
+                if self.chunks.exists() or self.chunks.is_symlink():
+                    raise self._damaged(self.chunks, ValueError("not a folder"))
+                self.chunks.mkdir(parents=True)
+            atomic_write_text(self.manifest_path, dumps_json_indented(manifest))
             self._write_parquet(cases.reset_index(), self.root / "cases.parquet")
         except BaseException:
             self.release()
             raise
+
+    def _manifest_or_restart(self, restart: bool) -> dict | None:
+        """The manifest; with ``restart``, a damaged one (even a folder) is removed instead."""
+        try:
+            return self.manifest()
+        except ScenarioError:
+            if not restart:
+                raise
+        path = self.manifest_path
+        try:
+            if path.is_dir() and not path.is_symlink():
+                shutil.rmtree(path)
+            else:
+                path.unlink()
+        except OSError as exc:
+            raise OutputError(path, f"cannot remove the damaged manifest: {exc.strerror}",
+                              "--out") from None
+        return {"fingerprint": None, "name": "(damaged)"}
 
     def release(self) -> None:
         """Let another run write this store (also done when this object is gone)."""
@@ -128,11 +175,26 @@ class ResultStore:
     def chunk_files(self) -> list[Path]:
         return sorted(self.chunks.glob("part-*.parquet")) if self.chunks.exists() else []
 
+    def _read_chunk(self, path: Path, columns=None) -> pd.DataFrame:
+        """A stored chunk; a file that is not one of ours is named, never a traceback."""
+        try:
+            frame = pd.read_parquet(path, columns=columns)
+            if "case" not in frame:
+                raise ValueError("no case column")
+            return frame
+        except (OSError, ValueError, KeyError, TypeError, pa.ArrowException) as exc:
+            raise ScenarioError(
+                "--out",
+                f"the results store {self.root} is damaged: {path} is not a chunk of results "
+                f"({str(exc).splitlines()[0][:200] if str(exc) else type(exc).__name__}); "
+                "delete that file to compute its cases again, or rerun with --restart",
+            ) from None
+
     def done_cases(self) -> set[int]:
         """Case numbers whose rows are stored."""
         done: set[int] = set()
         for path in self.chunk_files():
-            done.update(int(c) for c in pd.read_parquet(path, columns=["case"])["case"])
+            done.update(int(c) for c in self._read_chunk(path, columns=["case"])["case"])
         return done
 
     def table(self) -> pd.DataFrame:
@@ -140,7 +202,7 @@ class ResultStore:
         files = self.chunk_files()
         if not files:
             return pd.DataFrame({"case": pd.Series([], dtype="int64")})
-        frames = [pd.read_parquet(p) for p in files]
+        frames = [self._read_chunk(p) for p in files]
         table = pd.concat(frames, ignore_index=True)
         table = table.drop_duplicates("case").sort_values("case", kind="stable")
         return table.reset_index(drop=True)

@@ -32,7 +32,7 @@ def quantities(table: pd.DataFrame) -> list[str]:
     """Every per-clamp quantity in the table (``normal_N``, ``pressure_Pa``, ...)."""
     clamps, seen = set(_clamps(table)), []
     for c in table.columns:
-        head, _, quantity = c.partition(".")
+        head, _, quantity = c.rpartition(".")
         if head in clamps and quantity not in seen:
             seen.append(quantity)
     return seen
@@ -66,7 +66,7 @@ def _peaks(rows: pd.DataFrame, x: str | None, quantity: str) -> dict:
                 entry[x] = (
                     rows[x].iloc[k].item() if hasattr(rows[x].iloc[k], "item") else rows[x].iloc[k]
                 )
-            out[col.split(".")[0]] = entry
+            out[col.rsplit(".", 1)[0]] = entry
     return out
 
 
