@@ -1,12 +1,13 @@
-"""Issue 16: no traceback on any input, outputs that never clobber, a scale-free verdict.
+"""Issues 16 and 22: no traceback on any input, outputs that never clobber, a scale-free verdict.
 
-The corpus in ``tests/data/bad/`` (``cases.toml`` lists each file's exit code and message)
-goes through ``twin solve``; the other cases build their inputs here.
+The corpus in ``tests/data/bad/`` (``cases.toml`` says how to read it and how to add a case) runs
+every command line of every case; the other tests build their inputs here.
 """
 
 from __future__ import annotations
 
 import os
+import shutil
 import signal
 import stat
 import subprocess
@@ -21,29 +22,137 @@ import pytest
 import twin
 from twin.cli import main
 
+ROOT = Path(__file__).resolve().parents[1]
 BAD = Path(__file__).parent / "data" / "bad"
 CASES = tomllib.loads((BAD / "cases.toml").read_text(encoding="utf-8"))["cases"]
-PAPER = Path(__file__).resolve().parents[1] / "scenarios" / "paper-15t.toml"
+PAPER = ROOT / "scenarios" / "paper-15t.toml"
+
+WRAP_STUDY = """[study]
+name = "wrap"
+scenario = {scenario!r}
+[[variables]]
+field = "fixture.mu"
+values = [0.4]
+"""
+
+GROUPS: dict[str, list[tuple[list[str], str]]] = {
+    "scenario": [
+        (["solve", "{file}"], "{file}"),
+        (["hold", "{file}", "--from-solve"], "{file}"),
+        (["roll", "{file}", "--no-progress"], "{file}"),
+        (["check-forces", "{file}", "--normal-forces-kN", "1"], "{file}"),
+        (["fmu", "build", "{file}", "-o", "x.fmu"], "{file}"),
+        (["demo", "{file}", "--out", "demo"], "{file}"),
+        (["reproduce", "{file}", "--no-experiment", "--out", "r.md", "--figures-dir", "figures",
+          "--no-progress"], "{file}"),
+        (["record", "--scenarios", "shipped", "--out", "recordings", "--only", "paper-15t.rrd"],
+         "shipped/paper-15t.toml"),
+        (["study", "wrap.toml", "--out", "wrap", "--no-progress"], "{file}"),
+    ],
+    "study": [
+        (["study", "{file}", "--out", "out", "--no-progress"], "{file}"),
+        (["study", "{file}", "--no-progress"], "{file}"),  # results/<name>
+    ],
+}
+"""Command groups of ``cases.toml``: (arguments, the input file the message may name)."""
 
 
-def _run(capsys, *argv) -> tuple[int, str]:
-    """Exit code and everything printed, of ``twin ARGV`` run in this process."""
-    code = main([str(a) for a in argv])
+def _expand(text: str, file: Path) -> str:
+    return text.format(file=file, root=ROOT, scenarios=ROOT / "scenarios",
+                       studies=ROOT / "studies", input="{input}")
+
+
+def _commands(case: dict) -> list[tuple[list[str], str]]:
+    out = []
+    for verb in case.get("verbs", ["scenario"]):
+        out += GROUPS[verb] if isinstance(verb, str) else [(verb, "{file}")]
+    return [(argv, reads) for argv, reads in out if argv[0] not in case.get("skip", [])]
+
+
+CORPUS = [(name, k) for name, case in sorted(CASES.items())
+          for k in range(len(_commands(case)))]
+
+
+def _file(name: str) -> Path:
+    return BAD / CASES[name].get("file", name)
+
+
+def _snapshot(*roots: Path) -> dict[str, tuple]:
+    """Every file and folder under ``roots``: (kind, size, mtime, mode, content hash)."""
+    import hashlib
+
+    state = {}
+    for root in roots:
+        for path in [root, *root.rglob("*")] if root.exists() else []:
+            info = path.lstat()
+            digest = (hashlib.sha256(path.read_bytes()).hexdigest()
+                      if stat.S_ISREG(info.st_mode) else None)
+            state[str(path)] = (stat.S_IFMT(info.st_mode), info.st_size, info.st_mtime_ns,
+                                stat.S_IMODE(info.st_mode), digest)
+    return state
+
+
+def _setup(case: dict, file: Path, folder: Path, capsys) -> None:
+    setup = case.get("setup", {})
+    for name, source in setup.get("copy", {}).items():
+        shutil.copyfile(_expand(source, file), folder / name)
+    for name, text in setup.get("files", {}).items():
+        (folder / name).write_text(text, encoding="utf-8")
+    for argv in setup.get("prepare", []):
+        code = main([_expand(a, file) for a in argv])
+        assert code == 0, capsys.readouterr()
+    for name in setup.get("remove", []):
+        (folder / name).unlink()
+    for name in setup.get("folders", []):
+        (folder / name).mkdir(parents=True)
+    for name, text in setup.get("damage", {}).items():
+        (folder / name).write_text(text, encoding="utf-8")
+    for name, mode in setup.get("modes", {}).items():
+        (folder / name).chmod(mode)
+    capsys.readouterr()
+
+
+@pytest.mark.parametrize("name, k", CORPUS, ids=[f"{n}-{k}" for n, k in CORPUS])
+def test_the_corpus(name, k, tmp_path, monkeypatch, capsys):
+    """Each command line of each case: its exit code, the field and phrase named (on stderr for
+    a refusal), no traceback, and no file changed outside the case's outputs."""
+    case, file = CASES[name], _file(name)
+    argv, reads = _commands(case)[k]
+    folder = tmp_path / "a" / "b" / "case"  # room above it, for paths that would escape
+    folder.mkdir(parents=True)
+    monkeypatch.chdir(folder)
+    (folder / "shipped").mkdir()
+    shutil.copyfile(file, folder / "shipped" / "paper-15t.toml")
+    (folder / "wrap.toml").write_text(WRAP_STUDY.format(scenario=str(file)), encoding="utf-8")
+    _setup(case, file, folder, capsys)
+    watched = (tmp_path, BAD, ROOT / "scenarios", ROOT / "studies")
+    before = _snapshot(*watched)
+    code = main([_expand(a, file) for a in argv])
+    after = _snapshot(*watched)
+    for path in folder.rglob("*"):  # let pytest clean up what setup made read-only
+        if path.is_dir() and not path.is_symlink():
+            path.chmod(0o755)
     out = capsys.readouterr()
-    return code, out.out + out.err
+    text = out.out + out.err
+    message = out.err if case["exit"] == 2 else text
+    assert code == case["exit"], text
+    assert "Traceback" not in text
+    field = _expand(case["field"], file).replace("{input}", _expand(reads, file))
+    assert field in message, message
+    assert case["phrase"] in message, message
+    allowed = [str(folder / o) for o in case.get("outputs", [])]
+    changed = sorted(p for p in set(before) | set(after) if before.get(p) != after.get(p)
+                     and not any(p == a or p.startswith(a + os.sep) for a in allowed)
+                     and not (code == 0 and p == str(folder)))
+    if "{file}" in reads and case["exit"] == 0:
+        changed = [p for p in changed if not p.endswith(".lock")]
+    assert not changed, f"changed outside the outputs: {changed}"
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
-def test_each_bad_file_exits_with_its_code_and_message(name, capsys):
-    """Every file of the corpus: the expected exit code and phrase, no exception escapes."""
-    code, text = _run(capsys, "solve", BAD / name)
-    assert code == CASES[name]["exit"], text
-    assert CASES[name]["phrase"] in text
-
-
-def test_the_corpus_lists_every_file():
-    """No file in tests/data/bad goes untested."""
-    assert sorted(p.name for p in BAD.glob("*.toml") if p.name != "cases.toml") == sorted(CASES)
+def test_the_corpus_uses_every_file():
+    """No file in tests/data/bad goes untested, and every case names a file that is there."""
+    used = {CASES[name].get("file", name) for name in CASES}
+    assert used == {p.name for p in BAD.iterdir() if p.name != "cases.toml"}
 
 
 @pytest.mark.parametrize("verb", [("study",), ("fmu", "build")])
@@ -52,6 +161,13 @@ def test_non_utf8_input_is_bad_input_for_every_verb(verb, capsys, tmp_path):
     extra = ["-o", tmp_path / "x.fmu"] if verb[0] == "fmu" else []
     code, text = _run(capsys, *verb, BAD / "not-utf8.toml", *extra)
     assert code == 2 and "is not UTF-8 text" in text
+
+
+def _run(capsys, *argv) -> tuple[int, str]:
+    """Exit code and everything printed, of ``twin ARGV`` run in this process."""
+    code = main([str(a) for a in argv])
+    out = capsys.readouterr()
+    return code, out.out + out.err
 
 
 def test_a_fifo_is_refused_not_read(tmp_path, capsys):
@@ -91,7 +207,7 @@ def test_a_json_output_that_cannot_be_written_names_it(tmp_path, capsys, kind, r
     before = target.read_text() if kind == "read-only" else None
     code, text = _run(capsys, "solve", PAPER, "--json", target)
     assert code == 2
-    assert f"cannot write {target}: {reason}" in text
+    assert f"cannot write {target} (--json): {reason}" in text
     if before is not None:
         assert target.read_text() == before
 

@@ -140,6 +140,13 @@ def study_from_dict(data: dict, base_dir: Path | str = ".", source: Path | None 
             base = base.updated(dict(study_file.study.overrides))
         except ScenarioError as exc:
             raise ScenarioError(f"study.overrides.{exc.field}", exc.reason) from exc
+    if study_file.run.arms:
+        from ..arm.parameters import scenario_arm_parameters
+
+        try:
+            scenario_arm_parameters(base)  # a bad [arm] is bad input, not a case outcome
+        except ScenarioError as exc:
+            raise ScenarioError("study.scenario", f"{exc.field}: {exc.reason}") from exc
     check_variables(study_file, base)
     return Study(study_file, base, source)
 

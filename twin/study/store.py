@@ -43,6 +43,7 @@ class ResultStore:
         self.root = Path(root)
         self.chunks = self.root / "chunks"
         self._lock = None  # the open lock file while this store is being written
+        self._cases: dict[Path, set[int]] = {}  # chunk file -> its cases, as read
 
     # --- manifest ----------------------------------------------------------
     @property
@@ -84,19 +85,15 @@ class ResultStore:
             ScenarioError: ``--out`` is not a directory, belongs to another study, or is busy.
         """
         if not restart and self.root.is_dir():
-            self.manifest()  # a damaged store is refused before anything in it is touched
+            self._check(manifest)  # a store refused is refused before anything in it is touched
         self._take_lock()
         try:
             old = self._manifest_or_restart(restart)
             foreign = old is not None and old.get("fingerprint") != manifest["fingerprint"]
             if foreign and not restart:
-                raise ScenarioError(
-                    "--out",
-                    f"{self.root} holds results of another study or of an earlier version of "
-                    f"this one ({old.get('name')!r}); choose another directory or restart the "
-                    "study",
-                )
+                raise self._foreign(old)
             if restart or foreign:
+                self._cases.clear()
                 if self.chunks.is_dir() and not self.chunks.is_symlink():
                     shutil.rmtree(self.chunks, ignore_errors=True)
                 elif self.chunks.exists() or self.chunks.is_symlink():
@@ -110,6 +107,22 @@ class ResultStore:
         except BaseException:
             self.release()
             raise
+
+    def _check(self, manifest: dict) -> None:
+        """Refuse, reading only, a damaged store or one of another study."""
+        old = self.manifest()
+        if old is not None and old.get("fingerprint") != manifest["fingerprint"]:
+            raise self._foreign(old)
+        if old is not None:
+            self.done_cases()  # every chunk readable (and read once: done_cases reuses it)
+
+    def _foreign(self, old: dict) -> ScenarioError:
+        return ScenarioError(
+            "--out",
+            f"{self.root} holds results of another study or of an earlier version of "
+            f"this one ({old.get('name')!r}); choose another directory or restart the "
+            "study",
+        )
 
     def _manifest_or_restart(self, restart: bool) -> dict | None:
         """The manifest; with ``restart``, a damaged one (even a folder) is removed instead."""
@@ -191,10 +204,13 @@ class ResultStore:
             ) from None
 
     def done_cases(self) -> set[int]:
-        """Case numbers whose rows are stored."""
+        """Case numbers whose rows are stored (each chunk file read once per store object)."""
         done: set[int] = set()
         for path in self.chunk_files():
-            done.update(int(c) for c in self._read_chunk(path, columns=["case"])["case"])
+            if path not in self._cases:
+                cases = self._read_chunk(path, columns=["case"])["case"]
+                self._cases[path] = {int(c) for c in cases}
+            done |= self._cases[path]
         return done
 
     def table(self) -> pd.DataFrame:
