@@ -375,3 +375,97 @@ def test_a_zero_load_is_the_pure_squeeze_at_phis_own_scale(paper):
     expected = np.sqrt(problem.wi / problem.wp) / problem.mu * problem.scale
     np.testing.assert_allclose(result.normal_forces_N, expected, rtol=1e-12)
     np.testing.assert_allclose(result.tangential_forces_N, 0.0, atol=1e-9)
+
+
+# --- issue 22 ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", ['c "1"', "a<b>&c", "tab\tand\u00e9", "ctl\x01\x1f", "x]]>y"])
+def test_any_clamp_name_gives_a_well_formed_urdf(name):
+    """The URDF carries the name escaped (controls XML cannot hold become '?'); Pinocchio
+    builds the same arm from it."""
+    from xml.etree import ElementTree
+
+    from twin.arm.parameters import ArmParameters
+    from twin.arm.urdf import arm_model, arm_urdf
+
+    urdf = arm_urdf(ArmParameters(), np.eye(3), np.zeros(3), name)
+    robot = ElementTree.fromstring(urdf)
+    assert robot.get("name") == "".join(c if c >= " " or c in "\t\n\r" else "?" for c in name)
+    assert arm_model(urdf).nq == 4
+
+
+def test_hostile_clamp_names_reach_the_json_and_the_study_table(tmp_path, capsys, monkeypatch):
+    """Names with quotes, <, &, $, a dot and a comma: the JSON lists them as written, a study's
+    table has one column set per clamp (none merged), its CSV reads back."""
+    import pandas as pd
+
+    monkeypatch.chdir(tmp_path)
+    scenario = twin.load_scenario(BAD / "names-hostile.toml")
+    code, _ = _run(capsys, "solve", BAD / "names-hostile.toml", "--json", "o.json")
+    assert code == 0
+    import json
+
+    rows = json.loads((tmp_path / "o.json").read_text())
+    listed = json.dumps(rows)
+    assert all(json.dumps(n)[1:-1] in listed for n in scenario.clamp_names)
+    (tmp_path / "s.toml").write_text(
+        f'[study]\nname = "h"\nscenario = "{BAD / "names-hostile.toml"}"\n'
+        '[[variables]]\nfield = "fixture.mu"\nvalues = [0.4, 0.5]\n')
+    code, _ = _run(capsys, "study", "s.toml", "--out", "out", "--no-progress")
+    assert code == 0
+    table = pd.read_csv(tmp_path / "out" / "results.csv")
+    assert [c for c in table.columns if c.endswith(".normal_N")] == [
+        f"{n}.normal_N" for n in scenario.clamp_names]
+
+
+def test_a_damaged_store_restarts_cleanly_with_restart(tmp_path, capsys, monkeypatch):
+    """manifest.json a folder, a garbage chunk: exit 2 without --restart, a full run with it."""
+    monkeypatch.chdir(tmp_path)
+    study = BAD / "study-tiny.toml"
+    assert _run(capsys, "study", study, "--out", "store", "--no-progress")[0] == 0
+    (tmp_path / "store" / "manifest.json").unlink()
+    (tmp_path / "store" / "manifest.json").mkdir()
+    (tmp_path / "store" / "chunks" / "part-000000000-garbage.parquet").write_text("garbage")
+    assert _run(capsys, "study", study, "--out", "store", "--no-progress")[0] == 2
+    code, text = _run(capsys, "study", study, "--out", "store", "--no-progress", "--restart")
+    assert code == 0, text
+    assert "computed 2, reused 0" in text
+
+
+def test_ctrl_c_of_a_study_with_workers_is_one_line(tmp_path):
+    """Ctrl-C in the terminal (SIGINT to the whole process group) while two workers solve:
+    exit 130, one line on stderr, no worker's traceback, no process left behind."""
+    out = tmp_path / "out"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "twin.cli", "study", str(ROOT / "studies" / "tolerance.toml"),
+         "--out", str(out), "--workers", "2", "--chunk-size", "1", "--no-progress"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 120
+    while not list(out.glob("chunks/part-*.parquet")) and time.monotonic() < deadline:
+        if process.poll() is not None:
+            break
+        time.sleep(0.05)
+    assert process.poll() is None, process.communicate()
+    os.killpg(process.pid, signal.SIGINT)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 130, err
+    assert err.strip() == "twin: interrupted", err
+    deadline = time.monotonic() + 30  # the workers are gone with it (reaped once orphaned)
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(process.pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.1)
+    with pytest.raises(ProcessLookupError):
+        os.killpg(process.pid, 0)
+
+
+def test_no_study_path_leaves_the_results_folder(tmp_path):
+    """twin.study.report.inside: the names a study writes stay in --out."""
+    from twin.study.report import inside
+
+    assert inside(tmp_path, "x.png") == tmp_path / "x.png"
+    for escape in ("../x.png", "/etc/x.png", "a/../../x.png"):
+        with pytest.raises(twin.ScenarioError, match="outside the results folder"):
+            inside(tmp_path, escape)

@@ -298,8 +298,9 @@ def _check_new_in(path: Path, option: str | None) -> None:
 def _target(path: Path, option: str | None = None) -> tuple[Path, bool, int]:
     """(the file to write, whether it can be replaced, the mode it gets); raises OutputError if
     it cannot be written. An existing file keeps its mode; a new one gets 0666 less the umask."""
-    target = path.resolve() if path.is_symlink() else path
+    target = path
     try:
+        target = path.resolve() if path.is_symlink() else path
         info = target.stat()
     except FileNotFoundError:
         _check_new_in(target, option)
@@ -307,6 +308,8 @@ def _target(path: Path, option: str | None = None) -> tuple[Path, bool, int]:
     except NotADirectoryError:
         raise OutputError(path, "a folder on its path is a regular file", option) from None
     except OSError as exc:
+        if exc.errno == errno.ENAMETOOLONG:
+            _check_new_in(target, option)  # names the part that is too long
         raise OutputError(path, _reason(exc), option) from None
     if stat.S_ISDIR(info.st_mode):
         raise OutputError(path, "is a directory; give a file name", option)

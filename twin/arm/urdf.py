@@ -44,7 +44,7 @@ def xml_attribute(text: str) -> str:
     """``text`` as the value of a double-quoted XML attribute: ``& < > "`` escaped, and the
     characters XML 1.0 cannot carry at all (controls, lone surrogates) replaced by ``?``."""
     clean = "".join(c if _xml_char(c) else "?" for c in str(text))
-    return escape(clean, {'"': "&quot;"})
+    return escape(clean, {'"': "&quot;", "\t": "&#9;", "\n": "&#10;", "\r": "&#13;"})
 
 
 def _xml_char(c: str) -> bool:
