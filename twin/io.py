@@ -329,21 +329,23 @@ def atomic_output(path: str | Path) -> Iterator[Path]:
         OutputError: the output cannot be written (what was there is kept).
     """
     path = Path(path)
-    target, replaceable, mode = _target(path)
+    option = _PLANNED.get(os.path.abspath(path))
+    target, replaceable, mode = _target(path, option)
     folder = target.parent
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except (FileExistsError, NotADirectoryError):
-        raise OutputError(path, f"its folder {folder} is not a directory") from None
+        raise OutputError(path, f"its folder {folder} is not a directory", option) from None
     except OSError as exc:
-        raise OutputError(path, f"cannot create its folder {folder}: {_reason(exc)}") from None
+        raise OutputError(path, f"cannot create its folder {folder}: {_reason(exc)}",
+                          option) from None
     stem = _tmp_stem(target.name, folder)
     _remove_stale_temporaries(folder, stem)
     try:
         fd, name = tempfile.mkstemp(prefix=f".{stem}.{os.getpid()}.", suffix=_TMP_SUFFIX,
                                     dir=folder)
     except OSError as exc:
-        raise OutputError(path, f"cannot write in {folder}: {_reason(exc)}") from None
+        raise OutputError(path, f"cannot write in {folder}: {_reason(exc)}", option) from None
     os.close(fd)
     tmp = Path(name)
     try:
@@ -355,7 +357,7 @@ def atomic_output(path: str | Path) -> Iterator[Path]:
             with open(tmp, "rb") as source, open(target, "wb") as sink:
                 shutil.copyfileobj(source, sink)
     except OSError as exc:
-        raise OutputError(path, _reason(exc)) from exc
+        raise OutputError(path, _reason(exc), option) from exc
     finally:
         tmp.unlink(missing_ok=True)
 
@@ -539,6 +541,7 @@ def check_plan(plan: OutputPlan) -> OutputPlan:
         OutputError: naming the path and the option (what the file system refuses).
     """
     outputs = [o for o in plan.outputs if o.path is not None]
+    _PLANNED.clear()
     for output in outputs:
         check_output(output)
     for output in outputs:
@@ -552,7 +555,13 @@ def check_plan(plan: OutputPlan) -> OutputPlan:
             if _same(Path(first.path), Path(second.path)):
                 raise ScenarioError(second.option, f"{second.path} is also the path of "
                                                    f"{first.option}; give each output its own")
+    _PLANNED.update({os.path.abspath(o.path): o.option for o in outputs if o.kind != "folder"})
     return plan
+
+
+_PLANNED: dict[str, str] = {}
+"""Output path -> the option that named it, from the last plan checked: a failure while
+writing (a full disk) names the option too."""
 
 
 # Options of the command line that name outputs: dest -> (option, kind, suffixes); per verb

@@ -187,11 +187,38 @@ class StrictTable(BaseModel):
     @field_validator("*", mode="before")
     @classmethod
     def _strict_numbers(cls, value, info):
-        field = cls.model_fields.get(info.field_name)
+        annotation = _strict_plan(cls, info.field_name)
+        if annotation is not None and value is not None:
+            _check_strict(annotation, value)
+        return value
+
+
+_PLANS: dict[tuple[type, str], Any] = {}
+
+
+def _strict_plan(cls: type, name: str):
+    """The annotation to check a field's raw value against, or None when nothing needs checking
+    (pydantic's own strict mode guards it, or it holds no numbers); cached per class and field,
+    so a scenario of 10,000 clamps pays for the look-up once."""
+    key = (cls, name)
+    if key not in _PLANS:
+        field = cls.model_fields.get(name)
+        plan = None
         if field is not None and not any(getattr(m, "strict", None) is True
                                          for m in field.metadata):
-            _check_strict(field.annotation, value)
-        return value
+            plan = field.annotation if _holds_numbers(field.annotation) else None
+        _PLANS[key] = plan
+    return _PLANS[key]
+
+
+def _holds_numbers(annotation) -> bool:
+    kind = _numeric_kind(annotation)
+    if kind == "skip":
+        return False
+    if kind is not None:
+        return True
+    return any(_holds_numbers(a) for a in typing.get_args(annotation)
+               if a is not Ellipsis and not isinstance(a, (str, int)))
 
 
 Finite = Annotated[float, Field(strict=True, allow_inf_nan=False)]
