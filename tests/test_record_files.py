@@ -89,7 +89,7 @@ def test_screenshots_of_missing_recordings_are_bad_input(tmp_path, capsys):
     """--screenshots with an --out folder that lacks the files exits 2 and names them."""
     code = main(["record", "--out", str(tmp_path), "--screenshots", str(tmp_path / "f")])
     assert code == 2
-    assert "paper-15t.rrd" in capsys.readouterr().out
+    assert "paper-15t.rrd" in capsys.readouterr().err  # errors on stderr (issue 22)
     assert not (tmp_path / "f").exists()
 
 
