@@ -440,14 +440,20 @@ def test_ctrl_c_of_a_study_with_workers_is_one_line(tmp_path):
         [sys.executable, "-m", "twin.cli", "study", str(ROOT / "studies" / "tolerance.toml"),
          "--out", str(out), "--workers", "2", "--chunk-size", "1", "--no-progress"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
-    deadline = time.monotonic() + 120
-    while not list(out.glob("chunks/part-*.parquet")) and time.monotonic() < deadline:
-        if process.poll() is not None:
-            break
-        time.sleep(0.05)
-    assert process.poll() is None, process.communicate()
-    os.killpg(process.pid, signal.SIGINT)
-    _, err = process.communicate(timeout=120)
+    try:
+        deadline = time.monotonic() + 600  # the workers' start-up, on a busy shared machine
+        while not list(out.glob("chunks/part-*.parquet")) and time.monotonic() < deadline:
+            if process.poll() is not None:
+                break
+            time.sleep(0.05)
+        assert list(out.glob("chunks/part-*.parquet")), "no chunk was solved in time"
+        assert process.poll() is None, process.communicate()
+        os.killpg(process.pid, signal.SIGINT)
+        _, err = process.communicate(timeout=300)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.communicate()
     assert process.returncode == 130, err
     assert err.strip() == "twin: interrupted", err
     deadline = time.monotonic() + 30  # the workers are gone with it (reaped once orphaned)

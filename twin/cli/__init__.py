@@ -10,14 +10,24 @@ cannot be held, 130 interrupted.
 
 from __future__ import annotations
 
+import os
+import signal
 import sys
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    import argparse
 
 EXIT_OK, EXIT_NOT_CONVERGED, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
 EXIT_INTERRUPTED = 130
+
+
+def _interrupted_at_start_up(signum, frame):
+    """Ctrl-C while the program starts (before main's own handling): one line, exit 130."""
+    sys.stderr.write("twin: interrupted\n")
+    os._exit(EXIT_INTERRUPTED)
+
+
+_PROCESSES = sys.modules.get("multiprocessing")  # a study's worker imports this module too
+if (sys.argv[:1] == ["-m"] or os.path.basename(sys.argv[0] if sys.argv else "") == "twin") and (
+        _PROCESSES is None or _PROCESSES.parent_process() is None):
+    signal.signal(signal.SIGINT, _interrupted_at_start_up)  # the program, not a library user
 
 
 VERBS: dict[str, tuple[str, str]] = {
@@ -35,8 +45,9 @@ VERBS: dict[str, tuple[str, str]] = {
 """Verb -> (module in this package, one-line help), in the order ``twin --help`` lists them."""
 
 
-def build_parser(verb: str | None = None) -> argparse.ArgumentParser:
-    """The parser; the full sub-parser only for ``verb`` (the others are listed by name)."""
+def build_parser(verb: str | None = None):
+    """The ``argparse`` parser; the full sub-parser only for ``verb`` (the others are listed by
+    name)."""
     import argparse
     import importlib
 
@@ -62,6 +73,8 @@ def main(argv: list[str] | None = None) -> int:
     from ..errors import InfeasibleLoad, OutputError, ScenarioError, TwinError
 
     argv = sys.argv[1:] if argv is None else argv
+    if signal.getsignal(signal.SIGINT) is _interrupted_at_start_up:
+        signal.signal(signal.SIGINT, signal.default_int_handler)  # KeyboardInterrupt from here
     try:
         verb = _verb(argv)
         args = build_parser(verb if verb in VERBS else None).parse_args(argv)
