@@ -132,7 +132,7 @@ class Clamp(_Table):
     @field_validator("name")
     @classmethod
     def _printable(cls, name: str | None) -> str | None:
-        return None if name is None else check_name(name, "name")
+        return None if name is None else check_name(name)
 
 
 class Fixture(_Table):
@@ -243,8 +243,7 @@ class Scenario(_Table):
                 raise _FieldError(
                     f"fixture.clamps[{i}].radius_deviation_m",
                     f"gives a local radius of {local:g} m on a {show(part.radius_m)} m part: "
-                    "not a "
-                    f"tolerance (at most {MAX_DEVIATION_SHARE:.0%} of the radius either way, "
+                    f"not a tolerance (at most {MAX_DEVIATION_SHARE:.0%} of the radius either way, "
                     "part and clamp deviations together)",
                 )
         return self

@@ -319,15 +319,14 @@ MAX_NAME_LENGTH = 200
 """Longest name accepted (a clamp's, a study's): it becomes file names and table columns."""
 
 
-def check_name(name: str, field: str, *, file_name: bool = False) -> str:
+def check_name(name: str, *, file_name: bool = False) -> str:
     """``name`` if it is printable text of at most :data:`MAX_NAME_LENGTH` characters.
 
     With ``file_name``, it must also be usable as one file name inside a folder: no ``/``
     or ``\\``, not ``.`` or ``..``, not starting with ``.`` or ``-``.
 
     Raises:
-        ValueError: with the reason (inside a pydantic validator), naming nothing;
-            callers add the field.
+        ValueError: with the reason, for a pydantic validator (which adds the field).
     """
     if not name.strip():
         raise ValueError("must not be empty or blank")

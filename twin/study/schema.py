@@ -191,7 +191,7 @@ class Header(_Table):
     @field_validator("name")
     @classmethod
     def _one_file_name(cls, name: str) -> str:
-        return check_name(name, "study.name", file_name=True)
+        return check_name(name, file_name=True)
 
 
 class StudyFile(_Table):
