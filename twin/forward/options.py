@@ -7,6 +7,8 @@ max_displacement_m = 0.05                  # beyond this the part counts as slid
 part_tangential_stiffness_N_per_m = 2e7    # local shear stiffness of the part's wall at a pad
 small_displacement_m = 0.002               # larger displacements are flagged (model range)
 pressure_scale = 1.0                       # forward studies: factor on the optimizer's pressures
+position_tolerance_m = 0.002               # held: the part moves at most this at a pad
+verdict_margin = 0.02                      # held: the load share 1 this far inside the interval
 ```
 
 An unknown key, a non-finite or out-of-range value raises :class:`~twin.errors.ScenarioError`
@@ -15,7 +17,7 @@ naming ``forward.<key>``. :func:`validate_table` does the same for any raw table
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Any, TypeVar
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
@@ -23,6 +25,7 @@ from ..errors import ScenarioError
 from ..validation import field_name, reason
 
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+Model = TypeVar("Model", bound=BaseModel)
 
 
 class ForwardOptions(BaseModel):
@@ -47,9 +50,18 @@ class ForwardOptions(BaseModel):
         1.0, description="Factor the forward studies apply to the optimizer's pressures [-] "
         "(twin.hold itself takes the pressures as given)"
     )
+    position_tolerance_m: Positive = Field(
+        0.002, description="Held means the part moves at most this at any pad [m] (the "
+        "small-displacement range); beyond it the verdict is 'moved'"
+    )
+    verdict_margin: Annotated[float, Field(ge=0, lt=0.5, allow_inf_nan=False)] = Field(
+        0.02, description="Held means the load share 1 lies at least this far inside the "
+        "admissible interval [lambda_min, lambda_max] [-]; within it the verdict is "
+        "'indeterminate'"
+    )
 
 
-def validate_table(model: type[BaseModel], data: dict, prefix: str):
+def validate_table(model: type[Model], data: dict[str, Any], prefix: str) -> Model:
     """``model.model_validate(data)``, errors as ScenarioError naming ``prefix.<field>``."""
     try:
         return model.model_validate(dict(data))
@@ -59,6 +71,6 @@ def validate_table(model: type[BaseModel], data: dict, prefix: str):
         raise ScenarioError(f"{prefix}.{where}" if where else prefix, reason(first)) from exc
 
 
-def forward_options(scenario) -> ForwardOptions:
+def forward_options(scenario: Any) -> ForwardOptions:
     """The scenario's validated ``[forward]`` table."""
     return validate_table(ForwardOptions, scenario.forward, "forward")

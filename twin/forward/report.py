@@ -11,16 +11,19 @@ import numpy as np
 from ..report import format_table
 from ..units import force_scale
 from .result import HoldResult
+from .system import Array
 
 BAR = 1e5
 
 
 def hold_table(r: HoldResult) -> str:
-    """Per clamp: pressure, actual forces, cone use, stick/slip, slip; targets when compared."""
+    """Per clamp: pressure, shown forces, cone use, stick/slip, slip, the swing's actual angle
+    (and its stop); targets when compared."""
     unit = r.scenario.force_unit
     s = force_scale(unit)
     headers = ["clamp", "pressure [bar]", f"normal [{unit}]", f"tangential [{unit}]",
-               "cone use [%]", "state", "slip [mm]"]
+               "cone use [%]", "state", "slip [mm]", "swing [mrad]"]
+    stop = np.zeros(r.count, int) if r.stop_state is None else np.asarray(r.stop_state)
     compare = r.target_forces_N is not None
     if compare:
         headers += [f"target normal [{unit}]", f"target tangential [{unit}]", "target cone use [%]"]
@@ -32,9 +35,15 @@ def hold_table(r: HoldResult) -> str:
     for i, name in enumerate(r.names):
         pressure = f"{r.pressures_Pa[i] / BAR:.3f}" + (" (return)" if r.chambers[i] == "return"
                                                      else "")
+        if r.supply_Pa is not None and r.pressures_Pa[i] > r.supply_Pa[i]:
+            pressure += " > supply"
         row = [name, pressure, f"{r.normal_forces_N[i] / s:.3f}",
-               f"{r.tangential_forces_N[i] / s:.3f}", f"{100 * r.cone_use[i]:.1f}", r.states[i],
-               f"{1e3 * np.linalg.norm(r.slip_m[i]):.3f}"]
+               f"{r.tangential_forces_N[i] / s:.3f}",
+               f"{100 * r.cone_use[i]:.1f}" if r.normal_forces_N[i] > 0 else "no contact",
+               r.states[i],
+               f"{1e3 * np.linalg.norm(r.slip_m[i]):.3f}",
+               ("-" if r.joint_positions is None else f"{1e3 * r.joint_positions[i, 0]:.2f}")
+               + {0: "", 1: " (stop)", -1: " (stop)", 2: " (lifted)"}[int(stop[i])]]
         if compare:
             row += [f"{target_n[i] / s:.3f}", f"{target_t[i] / s:.3f}",
                     f"{100 * target_t[i] / (problem.mu * target_n[i]):.1f}"]
@@ -42,49 +51,73 @@ def hold_table(r: HoldResult) -> str:
     return format_table(headers, rows)
 
 
-def _vector(v, scale: float, digits: int = 3) -> str:
+def _vector(v: Array, scale: float, digits: int = 3) -> str:
     return "(" + ", ".join(f"{scale * x:+.{digits}f}" for x in v) + ")"
 
 
+def _mode_line(r: HoldResult) -> str | None:
+    m = r.slip_mode
+    if m is None:
+        return None
+    pads = ", ".join(m.pads) if m.pads else "no pad"
+    source = ("the collapse mode of the failing side" if r.failing_side else
+              "the forward solve's own motion")
+    if np.isfinite(m.rotation_rad_per_m):
+        return (f"slip mode ({source}): {pads} slide; the part moves along "
+                f"{_vector(m.translation_direction, 1.0)} and turns about "
+                f"{_vector(m.rotation_axis, 1.0)} ({m.rotation_rad_per_m:.3g} mrad per mm)")
+    return (f"slip mode ({source}): {pads} slide; the part turns about "
+            f"{_vector(m.rotation_axis, 1.0)}")
+
+
 def hold_lines(r: HoldResult) -> list[str]:
-    """The summary under the table; every number with its unit."""
-    verdict = "HELD" if r.held else "NOT HELD"
-    lines = [f"{verdict}: {r.message}"]
-    if r.held:
+    """The summary under the table; every number with its unit. The first line is the
+    verdict (:attr:`HoldResult.verdict_text`), then every further reason."""
+    lines = [r.verdict_text] + [f"  also: {why}" for why in r.reasons[1:]]
+    for name, pressure, supply in r.over_supply:
+        lines.append(f"over supply: {name} is set to {pressure / BAR:.3f} bar, above its "
+                     f"{supply / BAR:.3f} bar supply (the hardware cannot deliver it)")
+    if r.lambda_max is not None or r.lambda_min is not None:
+        lines.append(f"admissible interval: the pressures balance shares {r.interval_text} of "
+                     "the load (statically admissible forces"
+                     + ("; no load: any share or none" if r.zero_load else "")
+                     + f"); held needs 1 inside with {100 * r.verdict_margin:g} % to spare")
+    if r.equilibrium:
         lines.append(
             f"part displacement: translation {_vector(r.translation_m, 1e3)} mm, rotation "
             f"{_vector(r.rotation_rad, 1e3)} mrad (object frame); largest at a pad "
-            f"{1e3 * r.pad_displacement_m:.3f} mm")
+            f"{1e3 * r.pad_displacement_m:.3f} mm (tolerance {1e3 * r.position_tolerance_m:g} "
+            "mm)")
         if not r.small_displacement:
             lines.append("warning: the displacement is beyond the small-displacement range of "
                          "the model ([forward] small_displacement_m): treat it as indicative")
         slipping = [n for n, st in zip(r.names, r.states) if st == "slip"]
         lines.append(f"pads slipping: {', '.join(slipping) if slipping else 'none'}; largest cone "
                      f"use {100 * r.cone_use.max():.1f} % ({r.names[int(np.argmax(r.cone_use))]})")
-    if r.load_factor is not None:
-        lines.append(f"load factor: the pressures hold {100 * r.load_factor:.1f} % of the load "
-                     "at most (statically admissible forces)")
+    if r.stop_state is not None and r.stop_torque_Nm is not None and r.equilibrium \
+            and np.any(r.stop_state):
+        taken = ", ".join(f"{r.names[i]} {r.stop_torque_Nm[i]:.1f} N m"
+                          + (" (pad lifted off)" if r.stop_state[i] == 2 else "")
+                          for i in np.flatnonzero(r.stop_state))
+        lines.append(f"end stops: the swing's stop takes {taken} (the swing is no longer a "
+                     "force source there)")
     if not r.held:
-        if r.slip_mode is not None:
-            m = r.slip_mode
-            lines.append(f"slip mode: {', '.join(m.pads)} slide; the part moves along "
-                         f"{_vector(m.translation_direction, 1.0)} and turns about "
-                         f"{_vector(m.rotation_axis, 1.0)} ({1e3 * m.rotation_rad_per_m:.3g} mrad "
-                         "per mm)" if np.isfinite(m.rotation_rad_per_m) else
-                         f"slip mode: {', '.join(m.pads)} slide; the part turns about "
-                         f"{_vector(m.rotation_axis, 1.0)}")
-        if r.pressure_scale_to_hold is not None:
-            lines.append(f"pressure scale to hold: x{r.pressure_scale_to_hold:.4f} on every "
-                         "pressure (peak "
-                         f"{r.pressure_scale_to_hold * r.pressures_Pa.max() / BAR:.3f} bar)")
-        else:
-            lines.append("pressure scale to hold: none (no common factor on these pressures "
-                         "holds the load)")
-    if not r.held and r.load_factor is not None:
-        lines.append(f"forces shown: the limit state, holding {100 * r.load_factor:.1f} % of the "
-                     "load (no state at these pressures holds all of it)")
+        mode = _mode_line(r)
+        if mode is not None:
+            lines.append(mode)
+        if r.pressure_scale_range is not None:
+            lo, hi = r.pressure_scale_range
+            top = f"x{hi:.4f}" if np.isfinite(hi) else "any larger factor"
+            lines.append(f"pressure scale for the verdict margin: x{lo:.4f} to {top} on every "
+                         f"pressure (peak {lo * r.pressures_Pa.max() / BAR:.3f} bar at the "
+                         "least; statically: the forward check decides)")
+        elif r.lambda_max is not None or r.lambda_min is not None:
+            lines.append("pressure scale for the verdict margin: none (no common factor on "
+                         "these pressures puts the load inside its admissible interval)")
+    if r.forces_shown != "equilibrium":
+        lines.append(f"forces shown: {r.forces_shown}")
     lines.append(f"checks: equilibrium residual {r.equilibrium_residual_N:.2e} N; arm statics of "
-                 f"the actual forces give the set pressures to {r.pressure_residual:.1e} "
+                 f"the shown forces give the set pressures to {r.pressure_residual:.1e} "
                  f"(relative); forward solve {1e3 * r.wall_time_s:.2f} ms, {r.iterations} "
                  "Newton steps")
     return lines
