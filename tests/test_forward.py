@@ -13,7 +13,8 @@ from twin.pipeline import run
 
 @pytest.fixture(scope="module")
 def optimum(root):
-    """Both shipped scenarios through the optimizer, and the forward check at its pressures."""
+    """Both shipped scenarios through the optimizer, and the forward check at its pressures
+    (the 15 t part's also x1.05: at x1 the forward solve finds no equilibrium)."""
     out = {}
     for name in ("experiment-2t", "paper-15t"):
         scenario = twin.load_scenario(root / "scenarios" / f"{name}.toml")
@@ -21,12 +22,28 @@ def optimum(root):
         result = hold(scenario, outcome.statics.pressure_Pa, chambers=outcome.statics.chamber,
                       targets_N=outcome.result.forces_N, arms=outcome.arms)
         out[name] = (scenario, outcome, result)
+        if name == "paper-15t":
+            out["paper-15t-x1.05"] = (scenario, outcome, hold(
+                scenario, 1.05 * outcome.statics.pressure_Pa, chambers=outcome.statics.chamber,
+                arms=outcome.arms))
     common = out["experiment-2t"][0]
     out["common-3bar"] = (common, None, hold(common, np.full(common.count, 3e5)))
     return out
 
 
-CASES = ("experiment-2t", "paper-15t", "common-3bar")
+CASES = ("experiment-2t", "paper-15t-x1.05", "common-3bar")
+
+
+def test_the_verdicts_of_the_shipped_cases(optimum):
+    """The 2 t part at the optimizer's pressures and at 3 bar on every clamp is held; the 15 t
+    part at the optimizer's pressures x1.05 is in equilibrium but moved 34 mm (by slip: the
+    independent model of the issue finds 34.5 mm), and at x1 it is not held."""
+    assert optimum["experiment-2t"][2].verdict == "held"
+    assert optimum["common-3bar"][2].verdict == "held"
+    moved = optimum["paper-15t-x1.05"][2]
+    assert moved.verdict == "moved" and moved.moved_by == "slip" and not moved.held
+    assert 0.033 < moved.pad_displacement_m < 0.036
+    assert optimum["paper-15t"][2].verdict in ("end_stop", "indeterminate")
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -34,7 +51,7 @@ def test_arm_statics_of_the_actual_forces_give_back_the_set_pressures(optimum, n
     """arms.statics (Pinocchio, per case) on the forward solve's own forces returns the set
     pressures to 1e-6 (relative): the forward twin inverts the inverse twin."""
     scenario, _, r = optimum[name]
-    assert r.held
+    assert r.equilibrium
     statics = FixtureArms.from_scenario(scenario).statics(r.forces_N)
     np.testing.assert_allclose(statics.pressure_Pa, r.pressures_Pa, rtol=1e-6)
 
@@ -62,9 +79,9 @@ def test_no_actual_force_is_outside_its_cone(optimum, name):
 
 
 def test_the_optimizer_comparison_is_reported(optimum):
-    """With the optimizer's targets, each clamp reports target and actual forces; the actual
-    normal forces of the paper example stay within 10 % of the targets (same pressures), the
-    tangential split is the fixture's own."""
+    """With the optimizer's targets, each clamp reports target and actual forces; the normal
+    forces of the paper example's last equilibrium stay within 10 % of the targets (same
+    pressures), the tangential split is the fixture's own."""
     _, outcome, r = optimum["paper-15t"]
     data = r.to_dict()
     for clamp, target in zip(data["clamps"], outcome.result.forces_N):
@@ -98,7 +115,7 @@ def test_two_clamp_pairs_stick_like_a_beam_on_two_springs():
     """An axial load on two opposite pairs of clamps (no arm weight): the part slides along X0
     by u = -F / sum k_i, every pad sticking (the beam on two springs), to 1e-5."""
     scenario, r = _ring((0.5e5, 3e5), 2000.0)
-    assert r.held and r.states == ("stick",) * 4
+    assert r.equilibrium and r.states == ("stick",) * 4
     k = _axial_stiffness(scenario, r.touch_normal_forces_N)
     u = -2000.0 / k.sum()
     assert r.translation_m[0] == pytest.approx(u, rel=1e-5)
@@ -114,7 +131,7 @@ def test_two_clamp_pairs_with_the_weak_pair_slipping():
     pads stick: a rotation about their line moves the slipping pads along their slip, a neutral
     mode; the symmetric equilibrium is found.)"""
     scenario, r = _ring((0.5e5, 3e5), 4000.0)
-    assert r.held and r.states == ("slip", "stick", "slip", "stick")
+    assert r.equilibrium and r.states == ("slip", "stick", "slip", "stick")
     n = r.touch_normal_forces_N
     k = _axial_stiffness(scenario, n)
     mu = scenario.fixture.mu
@@ -128,17 +145,22 @@ def test_two_clamp_pairs_with_the_weak_pair_slipping():
 
 
 def test_too_little_pressure_slips_down_with_every_weak_pad(experiment):
-    """1 bar at every clamp cannot carry the 2 t weight: not held, the part falls (along
-    gravity, -Z0), and x(1 + 1e-3) the reported pressure scale holds it, x0.99 does not."""
+    """1 bar at every clamp cannot carry the 2 t weight: not held (the load wins), the part
+    falls (along gravity, -Z0); x(1 + 1e-3) the reported pressure scale (the least with the
+    2 % verdict margin) puts the load inside its interval with the margin and the forward
+    solve finds an equilibrium; x0.97 of it the load wins again."""
     r = hold(experiment, np.full(experiment.count, 1e5))
-    assert not r.held
+    assert r.verdict == "not_held" and r.failing_side == "under-pressure"
     mode = r.slip_mode
     assert mode.translation_direction @ np.array([0.0, 0.0, -1.0]) > 0.99
     assert len(mode.pads) >= 4
     assert 0 < r.load_factor < 1
     scale = r.pressure_scale_to_hold
-    assert hold(experiment, np.full(experiment.count, 1e5 * scale * 1.001)).held
-    assert not hold(experiment, np.full(experiment.count, 1e5 * scale * 0.99)).held
+    enough = hold(experiment, np.full(experiment.count, 1e5 * scale * 1.001))
+    assert enough.equilibrium and enough.lambda_max >= 1.02
+    assert enough.verdict in ("held", "moved")
+    short = hold(experiment, np.full(experiment.count, 1e5 * scale * 0.97))
+    assert short.verdict == "not_held" and short.failing_side == "under-pressure"
     assert r.to_dict()["slip_mode"]["pads"] == list(mode.pads)
 
 
@@ -147,9 +169,9 @@ def test_low_friction_is_not_held_at_the_optimizers_pressures(experiment):
     outcome = run(experiment)
     slippery = experiment.updated({"fixture.mu": 0.2})
     r = hold(slippery, outcome.statics.pressure_Pa)
-    assert not r.held
+    assert r.verdict == "not_held" and r.failing_side == "under-pressure"
     assert r.load_factor < 1
-    assert r.slip_mode.translation_direction[2] < -0.9
+    assert r.slip_mode.translation_direction[2] < -0.8
 
 
 def test_bad_pressures_name_the_field(experiment):

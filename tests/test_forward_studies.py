@@ -42,6 +42,28 @@ def test_forward_map_agrees_with_single_forward_checks(experiment):
     assert any("mu = 0.4" in line for line in extension("forward-map").lines(summary))
 
 
+def test_forward_map_colours_under_and_over_pressure_apart(experiment):
+    """Half the optimizer's pressures fail by under-pressure (lambda_max < 1: the load wins),
+    twice them by over-pressure (lambda_min > 1: they push the part out); the table says which
+    side, the summary lists them apart, the plot draws both classes."""
+    study = _study("forward-map", [
+        {"field": "fixture.mu", "values": [0.4]},
+        {"field": "forward.pressure_scale", "values": [0.5, 1.0, 2.0]},
+    ])
+    table = run_study(study).table.sort_values("forward.pressure_scale")
+    assert list(table["verdict"]) == ["not_held", "held", "not_held"]
+    assert list(table["failing_side"]) == ["under-pressure", "", "over-pressure"]
+    assert float(table["lambda_max"].iloc[0]) < 1 < float(table["lambda_min"].iloc[2])
+    summary = summarise(study, table, True)
+    (entry,) = summary["forward_map"]
+    assert entry["scales_under_pressure"] == [0.5] and entry["scales_over_pressure"] == [2.0]
+    fig = Figure()
+    extension("forward-map").plot(study, table, summary, fig)
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert any("over-pressure" in t for t in labels) and any("under-pressure" in t for t in labels)
+    assert "over-pressure x2" in extension("forward-map").lines(summary)[0]
+
+
 def test_common_pressure_holds_and_a_little_less_does_not(experiment):
     """The least common pressure holds the part (forward twin); 3 % less does not; it lies above
     the optimizer's peak pressure (a uniform setting cannot match the optimal distribution)."""

@@ -2,7 +2,10 @@
 
 ``--pressures-bar P1,P2,...`` gives one gauge pressure per clamp; ``--from-solve`` takes the
 optimizer's own (``--objective KIND``) and compares the actual forces with its targets.
-Exit codes: 0 held, 3 not held (or no targets to take the pressures from), 2 bad input.
+Exit codes: 0 held (the verdict ``held``: an equilibrium within ``[forward]
+position_tolerance_m``, every joint within travel, the load inside its admissible interval
+with ``verdict_margin`` to spare), 3 any other verdict (``moved``, ``end_stop``,
+``indeterminate``, ``not_held``; or no optimizer pressures to check), 2 bad input.
 """
 
 from __future__ import annotations
@@ -15,17 +18,29 @@ OBJECTIVE_NAMES = ("paper", "paper-limited", "min-pressure")
 
 
 def add_parser(subparsers) -> None:
-    p = subparsers.add_parser("hold", help="is the part held at the set pressures (forward twin)")
-    p.add_argument("scenario", help="scenario TOML file")
+    p = subparsers.add_parser(
+        "hold", help="is the part held at the set pressures (forward twin)",
+        description="The forward twin at the set pressures: the actual forces, stick or slip, "
+        "the part's displacement, the arms' travel, the admissible interval [lambda_min, "
+        "lambda_max] and the verdict (held, moved, end_stop, indeterminate, not_held). Exit 0 "
+        "held, 3 otherwise, 2 bad input.")
+    p.add_argument("scenario", help="scenario TOML file (its [forward] table sets "
+                   "position_tolerance_m, default 0.002 m, and verdict_margin, default 0.02)")
     source = p.add_mutually_exclusive_group(required=True)
     source.add_argument("--pressures-bar", metavar="P1,P2,...",
-                        help="gauge pressure of each clamp [bar], comma-separated")
+                        help="gauge pressure of each clamp [bar], comma-separated, one per "
+                        "clamp (no default: this or --from-solve)")
     source.add_argument("--from-solve", action="store_true",
-                        help="the optimizer's pressures (twin solve), compared with its targets")
+                        help="the optimizer's pressures (twin solve), compared with its targets "
+                        "(default: off)")
     p.add_argument("--objective", choices=OBJECTIVE_NAMES, default=None,
-                   help="with --from-solve: the optimizer's objective (default the scenario's)")
-    p.add_argument("--json", metavar="OUT.json", help="write the result as JSON")
-    p.add_argument("--rrd", metavar="PATH.rrd", help="also write a Rerun recording")
+                   help="with --from-solve: the optimizer's objective (default: the "
+                   "scenario's [objective] kind)")
+    p.add_argument("--json", metavar="OUT.json",
+                   help="write the result as JSON (verdict, lambda_min, lambda_max, "
+                   "joints_at_stop, ...; default: none)")
+    p.add_argument("--rrd", metavar="PATH.rrd",
+                   help="also write a Rerun recording (default: none)")
     p.set_defaults(run=run)
 
 
@@ -81,4 +96,4 @@ def run(args: argparse.Namespace) -> int:
         from ..record.hold import record_hold
 
         print(f"recording: {record_hold(args.rrd, result)}")
-    return EXIT_OK if result.held else EXIT_INFEASIBLE
+    return EXIT_OK if result.verdict == "held" else EXIT_INFEASIBLE

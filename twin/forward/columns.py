@@ -2,20 +2,28 @@
 
 Used by the forward study types (:mod:`twin.study.kind_forward_map`,
 :mod:`twin.study.kind_common_pressure`). Column names carry their units, as in
-:mod:`twin.study.table`: ``held``, ``load_factor``, ``max_cone_use``, ``slipping_pads``,
-``largest_displacement_m``, and per clamp ``<clamp>.state``, ``.cone_use``, ``.normal_N``,
-``.set_pressure_Pa``.
+:mod:`twin.study.table`: ``held`` (the verdict is held), ``verdict``, ``failing_side``
+("under-pressure", "over-pressure" or ""), ``lambda_min``, ``lambda_max`` (NaN: unbounded,
+empty or not computed), ``load_factor`` (= lambda_max), ``max_cone_use``, ``slipping_pads``,
+``largest_displacement_m``, ``joints_at_stop``, and per clamp ``<clamp>.state``,
+``.cone_use``, ``.normal_N``, ``.set_pressure_Pa``.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 
+from .result import HoldResult
+
+Column = tuple[str, Any]
+
 
 @lru_cache(maxsize=8)
-def _design(text: str):
+def _design(text: str) -> tuple[Any, tuple[str, ...]] | None:
     import json
 
     from ..pipeline import run
@@ -27,37 +35,54 @@ def _design(text: str):
     return outcome.statics.pressure_Pa.copy(), tuple(outcome.statics.chamber)
 
 
-def design_pressures(scenario):
+def design_pressures(scenario: Any) -> tuple[Any, tuple[str, ...]] | None:
     """The optimizer's pressures (N,) [Pa] and chambers for ``scenario``, cached per process;
     None when the optimizer cannot hold its load."""
     return _design(scenario.model_dump_json())
 
 
-def hold_columns(cases, inputs: dict, results: list, clamp_names) -> dict:
+def _finite(value: float | None) -> float:
+    return np.nan if value is None or not np.isfinite(value) else float(value)
+
+
+def hold_columns(cases: Sequence[int], inputs: dict[str, Any],
+                 results: Sequence[HoldResult | str],
+                 clamp_names: Sequence[str]) -> dict[str, Column]:
     """Columns (name -> (kind, array)) of B forward checks (``HoldResult`` or an error text)."""
     ok = np.array([not isinstance(r, str) for r in results])
-    held = np.array([bool(r.held) if o else False for r, o in zip(results, ok)])
+    checks = [r if isinstance(r, HoldResult) else None for r in results]
+    held = np.array([r is not None and r.verdict == "held" for r in checks])
 
-    def each(get, default=np.nan):
-        return np.array([get(r) if o else default for r, o in zip(results, ok)], dtype=float)
+    def each(get: Callable[[HoldResult], float], default: float = np.nan) -> Any:
+        return np.array([default if r is None else get(r) for r in checks], dtype=float)
 
-    cols = {"case": ("int", np.asarray(cases, dtype=np.int64))}
+    def text(get: Callable[[HoldResult], str], default: str = "") -> Any:
+        return np.array([default if r is None else get(r) for r in checks], dtype=object)
+
+    cols: dict[str, Column] = {"case": ("int", np.asarray(cases, dtype=np.int64))}
     cols.update({k: ("value", np.asarray(v, dtype=object)) for k, v in inputs.items()})
     cols["status"] = ("str", np.where(ok, np.where(held, "held", "not-held"), "invalid"))
     cols["feasible"] = ("bool", ok)
     cols["holds"] = ("bool", held)
     cols["held"] = ("bool", held)
-    cols["load_factor"] = ("float", each(lambda r: np.nan if r.load_factor is None
-                                         else r.load_factor))
-    cols["max_cone_use"] = ("float", each(lambda r: r.cone_use.max()))
-    cols["slipping_pads"] = ("float", each(lambda r: sum(s == "slip" for s in r.states)))
-    cols["largest_displacement_m"] = ("float", each(lambda r: r.pad_displacement_m if r.held
-                                                    else np.nan))
-    cols["message"] = ("str", np.array([r if isinstance(r, str) else r.message for r in results]))
+    cols["verdict"] = ("str", text(lambda r: r.verdict, "invalid"))
+    cols["failing_side"] = ("str", text(lambda r: r.failing_side or ""))
+    cols["equilibrium"] = ("bool", np.array([r is not None and r.equilibrium for r in checks]))
+    cols["lambda_min"] = ("float", each(lambda r: _finite(r.lambda_min)))
+    cols["lambda_max"] = ("float", each(lambda r: _finite(r.lambda_max)))
+    cols["load_factor"] = ("float", each(lambda r: _finite(r.load_factor)))
+    cols["max_cone_use"] = ("float", each(lambda r: float(np.nanmax(
+        np.where(np.isfinite(r.cone_use), r.cone_use, np.nan), initial=0.0))))
+    cols["slipping_pads"] = ("float", each(lambda r: float(sum(s == "slip" for s in r.states))))
+    cols["largest_displacement_m"] = ("float", each(lambda r: r.pad_displacement_m
+                                                    if r.equilibrium else np.nan))
+    cols["joints_at_stop"] = ("str", text(lambda r: ", ".join(r.joints_at_stop)))
+    cols["message"] = ("str", np.array([r if isinstance(r, str) else r.message
+                                        for r in results], dtype=object))
     for i, name in enumerate(clamp_names):
-        cols[f"{name}.state"] = ("str", np.array([r.states[i] if o else ""
-                                                  for r, o in zip(results, ok)]))
-        cols[f"{name}.cone_use"] = ("float", each(lambda r, i=i: r.cone_use[i]))
-        cols[f"{name}.normal_N"] = ("float", each(lambda r, i=i: r.normal_forces_N[i]))
-        cols[f"{name}.set_pressure_Pa"] = ("float", each(lambda r, i=i: r.pressures_Pa[i]))
+        cols[f"{name}.state"] = ("str", text(lambda r, i=i: r.states[i]))
+        cols[f"{name}.cone_use"] = ("float", each(lambda r, i=i: _finite(r.cone_use[i])))
+        cols[f"{name}.normal_N"] = ("float", each(lambda r, i=i: float(r.normal_forces_N[i])))
+        cols[f"{name}.set_pressure_Pa"] = ("float", each(lambda r, i=i:
+                                                         float(r.pressures_Pa[i])))
     return cols

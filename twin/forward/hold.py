@@ -224,7 +224,8 @@ def hold(scenario: Any, pressures_Pa: Any, *, chambers: Any = None, wrench_N: An
         lambda_min=None if interval is None else interval.lambda_min,
         lambda_max=None if interval is None else interval.lambda_max,
         zero_load=bool(interval is not None and interval.zero_load),
-        joints_at_stop=evidence.at_stop or evidence.stops_at_failure,
+        joints_at_stop=(evidence.at_stop if out.converged else
+                        tuple(dict.fromkeys(evidence.stops_at_failure + evidence.stops_seen))),
         joints_beyond_travel=evidence.beyond,
         joint_positions=reach.pose, stop_torque_Nm=_stop_torque(reach, out),
         stop_state=(reach.stop if out.converged else
