@@ -105,6 +105,10 @@ class PneumaticOptions(_Table):
         None, description="The re-solved optimizer's objective (default the scenario's)")
     slip_tolerance_m: Positive = Field(
         1e-4, description="A pad counts as slipping once it has slid this far during the roll")
+    check_Hz: Annotated[float, Field(ge=1, le=20000, allow_inf_nan=False)] | None = Field(
+        None, description="Rate of the slip and forward check [Hz] (the linear stick regime, "
+        "the full forward solve near a cone and at every output sample); default chosen from "
+        "the pressure loop's bandwidth, at least 200 Hz")
 
 
 def motion_options(scenario, **overrides) -> MotionOptions:

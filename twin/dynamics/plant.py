@@ -120,6 +120,12 @@ class ClosedLoop:
                                          options.valve_m, hw.supply_abs_Pa, 0.0,
                                          options.temperature_K)
 
+    def set_targets(self, targets) -> None:
+        """Another window of targets (:class:`~.targets.TargetStream`): packed again on the
+        next native call."""
+        self.targets = targets
+        self._params = None
+
     @property
     def F_ref(self):
         """The rod forces of the volumes' reference stroke (N,) [N]."""
@@ -173,6 +179,15 @@ class ClosedLoop:
         hw = self.hw
         return hw.dead_volume_m3 + hw.area_m2 * (hw.stroke_m + (F - self.F_ref)
                                                  / hw.rod_stiffness_N_per_m)
+
+    def arm_normal(self, F, gamma):
+        """The pads' normal forces (N,) [N] the arms deliver at rod forces F (N,) [N] and arm
+        gravity gamma (3,) [m/s^2], without the coupling (:meth:`normal` less ``coupling_N``)."""
+        d = np.asarray(gamma, dtype=float) - self.stick.gamma0
+        tau0 = self.stick.tau0 / self.hw.moment_arm_m
+        G = self._Gn
+        return self._n0 + self._gn * (F - tau0) + (G[:, 0] * d[0] + G[:, 1] * d[1]
+                                                   + G[:, 2] * d[2])
 
     def normal(self, t, F):
         """The pads' normal forces (N,) [N] at time t as the load cells read them: the arms as

@@ -18,7 +18,16 @@ once:
 A pad's slip :math:`\sigma_i` (the part relative to the pad) adds :math:`L_i (\sigma_i -
 \sigma^0_i)` to its force (:math:`L_i = -N_i T_i`, the tangential stiffness). The closed loop
 uses only each arm's own normal-force response (:meth:`StickModel.normal_forces`); the part's
-motion, the coupling and friction are the forward twin's at the samples.
+motion, the coupling and friction are the forward twin's at the checks.
+
+For the roll's slip checks the whole response is one affine map (:class:`LinearStick`):
+stacking the inputs :math:`x = (\tau, \gamma, w)` (N + 9),
+
+.. math:: f = f^a + A (x - x^a), \qquad
+          A = \big[(I - N B\, S^{-1} B^T) [D_\tau\ D_\gamma],\ N B\, S^{-1} W\big],
+
+anchored at the last full forward solve :math:`(f^a, x^a)` (W scales the moments by the
+reference length), one small matrix-vector product per check.
 """
 
 from __future__ import annotations
@@ -103,6 +112,25 @@ class StickModel:
         return (np.einsum("mk,mk->m", z, self.f0) + gn * (np.asarray(tau, dtype=float) - self.tau0)
                 + np.einsum("ml,...l->...m", Gn, d_gamma))
 
+    def linear(self) -> LinearStick:
+        """The response as one affine map in x = (tau (N), gamma (3), w (6)), anchored here."""
+        fx = self.fixture
+        m = fx.count
+        S = np.einsum("mjk,mkl->jl", fx.B_scaled_T, self.NB)
+        S_inv = np.linalg.inv(S)
+        NBf = self.NB.reshape(3 * m, 6)
+        Bt = np.transpose(fx.B_scaled_T, (1, 0, 2)).reshape(6, 3 * m)
+        direct = np.zeros((3 * m, m + 3))
+        direct[np.arange(3 * m), np.repeat(np.arange(m), 3)] = self.g_tau.ravel()
+        direct[:, m:] = self.g_gamma.reshape(3 * m, 3)
+        scale = np.diag(np.concatenate([np.ones(3), np.full(3, 1.0 / fx.length_m)]))
+        d_direct = -S_inv @ Bt @ direct  # (6, N + 3)
+        A = np.concatenate([direct + NBf @ d_direct, NBf @ S_inv @ scale], axis=1)
+        D = np.concatenate([d_direct, S_inv @ scale], axis=1)
+        x0 = np.concatenate([self.tau0, self.gamma0, self.w0])
+        return LinearStick(A, D, self.f0.copy(), self.d0.copy(), x0, fx.normals, fx.tangents,
+                           fx.mu)
+
     def cone(self, f):
         """(cone use (..., N), estimated slip to get back on the cone (..., N) [m])."""
         fx = self.fixture
@@ -111,3 +139,41 @@ class StickModel:
         bound = fx.mu * np.maximum(n, 0.0)
         use = t / np.maximum(bound, 1e-300)
         return use, np.maximum(t - bound, 0.0) / self.tangential_stiffness
+
+
+@dataclass(frozen=True)
+class LinearStick:
+    """The stick regime as one affine map (module doc), anchored at a forward state.
+
+    Attributes:
+        A: d f / d x, (3N, N + 9) [N per N m, per m/s^2, per N].
+        D: d d / d x, the part's displacement, (6, N + 9).
+        f, d, x: The anchor's forces (N, 3) [N], displacement (6,) and inputs (N + 9,).
+        normals, tangents, mu: The contacts, for the cone use.
+    """
+
+    A: np.ndarray
+    D: np.ndarray
+    f: np.ndarray
+    d: np.ndarray
+    x: np.ndarray
+    normals: np.ndarray
+    tangents: np.ndarray
+    mu: float
+
+    def anchored(self, f, d, x) -> LinearStick:
+        """The same map anchored at forces f (N, 3), displacement d (6,), inputs x."""
+        return LinearStick(self.A, self.D, np.asarray(f, float), np.asarray(d, float),
+                           np.asarray(x, float), self.normals, self.tangents, self.mu)
+
+    def forces(self, x):
+        """(forces (N, 3) [N], displacement (6,)) at the inputs x = (tau, gamma, w)."""
+        dx = x - self.x
+        return self.f + (self.A @ dx).reshape(self.f.shape), self.d + self.D @ dx
+
+    def cone_use(self, f) -> np.ndarray:
+        """|T^T f| / (mu z^T f) per pad (N,); inf where a pad does not press."""
+        n = np.einsum("mk,mk->m", self.normals, f)
+        t = np.einsum("mka,mk->ma", self.tangents, f)
+        size = np.sqrt(t[:, 0] ** 2 + t[:, 1] ** 2)
+        return np.where(n > 0, size / (self.mu * np.where(n > 0, n, 1.0)), np.inf)

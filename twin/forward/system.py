@@ -223,15 +223,12 @@ def linearise(fx: ForwardFixture, s: ForwardState, extra: Array | None = None) -
     moved = t.pad - fx.touch - part_moves
     beta = -np.einsum("mk,mk->m", z, moved) / zv
     stop = s.stops()
-    lifted = stop == LIFTED
-    stopped = (stop != 0) & ~lifted
-    limit = np.where(stop > 0, rows.upper[:, 0], rows.lower[:, 0])
+    any_stop = bool(stop.any())
 
     res = np.empty((m, 7))
     res[:, 0] = k * (np.linalg.norm(t.pad[:, 1:], axis=1) - rows.contact_radius_m)
     res[:, 1:4] = springs / lengths
-    res[:, 4] = np.where(stopped, k * zv * (limit - s.q[:, 0] - beta),
-                         (t.tau[:, 0] - fx.torque_Nm) / L1)
+    res[:, 4] = (t.tau[:, 0] - fx.torque_Nm) / L1
     wall = fx.part_compliance_m_per_N * np.ones(m)
     tangential = np.einsum("mka,mk->ma", T, s.f)
     res[:, 5:7] = k[:, None] * (np.einsum("maj,mj->ma", project, moved)
@@ -247,28 +244,31 @@ def linearise(fx: ForwardFixture, s: ForwardState, extra: Array | None = None) -
     jac[:, 4, 4:7] = jt[:, 0] / L1[:, None]
     jac[:, 5:7, :4] = k[:, None, None] * (project @ t.jac)
     jac[:, 5:7, 4:7] = -(k * wall)[:, None, None] * np.swapaxes(T, 1, 2)
-    if stopped.any():  # the stop's row: k (z^T (P - P0 - B d) + z^T v (q_stop - q1))
-        at = np.flatnonzero(stopped)
-        stop_row = np.einsum("mk,mkj->mj", z[at], t.jac[at])
-        stop_row[:, 0] -= zv[at]
-        jac[at, 4, :4] = k[at, None] * stop_row
-        jac[at, 4, 4:7] = 0.0
-    if lifted.any():  # the pad has lost contact: f = 0
-        at = np.flatnonzero(lifted)
-        res[at, 4:7] = s.f[at]
-        jac[at, 4:7, :] = 0.0
-        jac[at, 4:7, 4:7] = np.eye(3)
     # J [dq; df] = -r + k [0; Pi_v de]  (compatibility rows: k Pi_v (J dq - B dd) + k dsigma);
     # a stopped swing's row 4 gains k z^T de
     more = 0 if extra is None else extra.shape[2]
     rhs = np.zeros((m, 7, 4 + more))
-    rhs[:, :, 0] = -res
-    rhs[:, 5:7, 1:4] = np.where(lifted[:, None, None], 0.0, k[:, None, None] * project)
-    rhs[:, 4, 1:4] = np.where(stopped[:, None], k[:, None] * z, 0.0)
+    rhs[:, 5:7, 1:4] = k[:, None, None] * project
     if extra is not None:
-        row = np.arange(7)[None, :, None]
-        rhs[:, :, 4:] = np.where((stopped[:, None, None] & (row == 4))
-                                 | (lifted[:, None, None] & (row >= 4)), 0.0, extra)
+        rhs[:, :, 4:] = extra
+    if any_stop:
+        at = np.flatnonzero((stop != 0) & (stop != LIFTED))
+        if len(at):  # the stop's row: k (z^T (P - P0 - B d) + z^T v (q_stop - q1))
+            limit = np.where(stop[at] > 0, rows.upper[at, 0], rows.lower[at, 0])
+            res[at, 4] = k[at] * zv[at] * (limit - s.q[at, 0] - beta[at])
+            stop_row = np.einsum("mk,mkj->mj", z[at], t.jac[at])
+            stop_row[:, 0] -= zv[at]
+            jac[at, 4, :4] = k[at, None] * stop_row
+            jac[at, 4, 4:7] = 0.0
+            rhs[at, 4, 1:4] = k[at, None] * z[at]
+            rhs[at, 4, 4:] = 0.0
+        at = np.flatnonzero(stop == LIFTED)
+        if len(at):  # the pad has lost contact: f = 0
+            res[at, 4:7] = s.f[at]
+            jac[at, 4:7, :] = 0.0
+            jac[at, 4:7, 4:7] = np.eye(3)
+            rhs[at, 4:7, 1:] = 0.0
+    rhs[:, :, 0] = -res
     sol = np.linalg.solve(jac, rhs)
     pose = s.q + beta[:, None] * path_q
     return ArmLaw(res, equilibrium(fx, s.f), sol[:, 4:7, 0], sol[:, :4, 0], sol[:, 4:7, 1:4],
