@@ -3,11 +3,13 @@
     python benchmarks/forward_speed.py [--repeats 50] [--quick]
 
 For both shipped scenarios (8 clamps) at the pressures of their optimum (most pads slip): the
-forward solve (touch state + Newton with the Coulomb return map,
+forward solve (touch state + Newton with the Coulomb return map and the swings' end stops,
 :func:`twin.forward.solve_forward`); the 2 t part at 4 bar on every clamp (every pad sticks);
-and in the same run the optimizer (``twin.solve`` from its default start) as a baseline, so
-the ratio compares like with like on a noisy, shared machine. Aim: a forward solve under 5 ms.
-``--quick`` (CI): 5 repeats, seconds.
+the admissible interval [lambda_min, lambda_max] (two cone programs,
+:func:`twin.forward.limits.admissible_interval`) and the whole check with its verdict
+(:func:`twin.hold`); and in the same run the optimizer (``twin.solve`` from its default start)
+as a baseline, so the ratio compares like with like on a noisy, shared machine. Aim: a forward
+solve under 5 ms. ``--quick`` (CI): 5 repeats, seconds.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from tqdm import tqdm
 
 import twin
 from twin.arm.compliance import actuator_torque_Nm
-from twin.forward import forward_fixture, forward_options, solve_forward
+from twin.forward import forward_fixture, forward_options, hold, limits, solve_forward
 from twin.pipeline import run
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
@@ -55,19 +57,33 @@ def main() -> None:
         fx = forward_fixture(scenario, arms, torque, options=options)
         common = actuator_torque_Nm(arms.arrays, np.full(arms.count, 4e5))
         light = forward_fixture(scenario, arms, common, options=options)
-        _, _, out = solve_forward(fx, options)
+        touched, _, out = solve_forward(fx, options)
         _, _, out_light = solve_forward(light, options)
         slipping = int(out.slipping.sum())
         forward = _times(lambda fx=fx, o=options: solve_forward(fx, o), repeats)
         stick = _times(lambda fx=light, o=options: solve_forward(fx, o), repeats)
+        g = touched.gravity_mps2[0]
+        interval = _times(lambda fx=touched, f=out.state.f: limits.admissible_interval(
+            fx, arms, g, fx.torque_Nm, f), max(repeats // 5, 2))
+        pressures, chambers = statics.pressure_Pa, statics.chamber
+        check = hold(scenario, pressures, chambers=chambers, arms=arms)
+        whole = _times(lambda s=scenario, p=pressures, c=chambers: hold(s, p, chambers=c,
+                                                                         arms=arms),
+                       max(repeats // 5, 2))
         problem = scenario.problem()
         optimizer = _times(lambda p=problem: twin.solve(p), repeats)
-        rows.append((name, out.converged, slipping, forward, out_light, stick, optimizer))
+        rows.append((name, out.converged, slipping, forward, out_light, stick, optimizer,
+                     interval, check, whole))
     print(f"forward solve, 8 clamps, {repeats} repeats (min / median ms); aim < {AIM_MS} ms")
-    for name, held, slipping, forward, light, stick, optimizer in rows:
-        print(f"{name}: at the optimizer's pressures ({'held' if held else 'not held'}, "
+    for name, converged, slipping, forward, light, stick, optimizer, interval, check, whole \
+            in rows:
+        print(f"{name}: at the optimizer's pressures ({'equilibrium' if converged else 'none'}, "
               f"{slipping} of 8 pads slip): {forward.min():.2f} / {np.median(forward):.2f} ms "
               f"({'meets' if np.median(forward) < AIM_MS else 'misses'} the aim)")
+        print(f"  admissible interval {check.interval_text} (two cone programs): "
+              f"{interval.min():.2f} / {np.median(interval):.2f} ms; the whole check "
+              f"(twin.hold, verdict {check.verdict}): {whole.min():.1f} / "
+              f"{np.median(whole):.1f} ms")
         print(f"  4 bar on every clamp ({'held' if light.converged else 'not held'}, "
               f"{int(light.slipping.sum())} pads slip): {stick.min():.2f} / "
               f"{np.median(stick):.2f} ms")

@@ -1,8 +1,10 @@
 """``twin roll SCENARIO.toml``: the closed-loop roll with inertia, pneumatics and force control.
 
-Exit codes: 0 no pad slips over the roll, 3 a pad slips (or the optimizer finds no force for the
-dynamic load), 2 bad input. ``--csv`` writes the series (time_s, angle_deg, per clamp target_N,
-normal_N, pressure_Pa, cone_use), ``--json`` the verdict, ``--rrd`` a Rerun recording.
+Exit codes: 0 no pad slips over the roll, 3 a pad slips or the part is lost (or the optimizer
+finds no force for the dynamic load), 2 bad input (a field named with its range). ``--csv``
+writes the series (time_s, angle_deg, per clamp target_N, normal_N, pressure_Pa, cone_use),
+``--json`` the verdict (with the rate and acceleration reached, what limits the roll, the lost
+angle, the setpoints over the supply), ``--rrd`` a Rerun recording.
 """
 
 from __future__ import annotations
@@ -13,18 +15,36 @@ from . import EXIT_INFEASIBLE, EXIT_OK
 
 
 def add_parser(subparsers) -> None:
-    p = subparsers.add_parser("roll", help="roll the part closed loop: does a pad slip?")
+    p = subparsers.add_parser(
+        "roll", help="roll the part closed loop: does a pad slip?",
+        description="The closed-loop roll: the drive profile, the optimizer re-solved on the "
+        "dynamic wrench, per clamp valve, chamber, piston and force control, the forward twin's "
+        "slip check. Exit 0 no pad slips, 3 a pad slips or the part is lost, 2 bad input. "
+        "Options not given take the scenario's [motion] values (their defaults: s-curve, 360 "
+        "deg, 6 deg/s, 6 deg/s^2).")
     p.add_argument("scenario", help="scenario TOML file (part mass and gravity needed)")
-    p.add_argument("--rate", type=float, metavar="DEG_PER_S", help="peak roll rate [deg/s]")
+    p.add_argument("--rate", type=float, metavar="DEG_PER_S",
+                   help="peak roll rate [deg/s], 0.01 to 720 (default: the scenario's "
+                   "[motion] rate_deg_per_s, else 6); lowered, and said so, when the turn is "
+                   "too short to reach it")
     p.add_argument("--accel", type=float, metavar="DEG_PER_S2",
-                   help="peak angular acceleration [deg/s^2]")
-    p.add_argument("--profile", choices=("trapezoid", "s-curve"), default=None)
-    p.add_argument("--turn", type=float, metavar="DEG", help="roll angle [deg]")
-    p.add_argument("--csv", metavar="OUT.csv", help="write the time series")
-    p.add_argument("--json", metavar="OUT.json", help="write the verdict")
-    p.add_argument("--rrd", metavar="PATH.rrd", help="also write a Rerun recording")
-    p.add_argument("--figure", metavar="PNG", help="also draw target against delivered forces")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+                   help="peak angular acceleration [deg/s^2], 0.01 to 1e5 (default: the "
+                   "scenario's [motion] accel_deg_per_s2, else 6)")
+    p.add_argument("--profile", choices=("trapezoid", "s-curve"), default=None,
+                   help="motion profile: trapezoid (acceleration steps) or s-curve "
+                   "(jerk-limited, [motion] jerk_deg_per_s3) (default: the scenario's [motion] "
+                   "profile, else s-curve)")
+    p.add_argument("--turn", type=float, metavar="DEG",
+                   help="roll angle [deg], up to 3600 (default: the scenario's [motion] "
+                   "turn_deg, else 360)")
+    p.add_argument("--csv", metavar="OUT.csv", help="write the time series (default: none)")
+    p.add_argument("--json", metavar="OUT.json", help="write the verdict (default: none)")
+    p.add_argument("--rrd", metavar="PATH.rrd",
+                   help="also write a Rerun recording (default: none)")
+    p.add_argument("--figure", metavar="PNG",
+                   help="also draw target against delivered forces (default: none)")
+    p.add_argument("--no-progress", action="store_true",
+                   help="no progress bar (default: a bar over simulated seconds)")
     p.set_defaults(run=run)
 
 
@@ -67,4 +87,4 @@ def run(args: argparse.Namespace) -> int:
         from ..record.roll import record_roll
 
         print(f"recording: {record_roll(args.rrd, result)}")
-    return EXIT_INFEASIBLE if result.slipped else EXIT_OK
+    return EXIT_INFEASIBLE if result.slipped or result.lost else EXIT_OK

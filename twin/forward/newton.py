@@ -242,12 +242,13 @@ def _stop_changes(fx: ForwardFixture, s: ForwardState, law: ArmLaw, converged: b
 
 
 def _stop_ahead(fx: ForwardFixture, s: ForwardState, law: ArmLaw,
-                max_displacement_m: float) -> IntArray | None:
+                max_displacement_m: float, skip: BoolArray | None = None) -> IntArray | None:
     """When the pads cannot balance the load: the stop set with the first swing the part's
     motion would bring to a bound, or None. The part is taken to move along the unbalanced
     wrench r (translation r_f, rotation r_m / length); each free swing turns by
     z^T B_i dd / z^T v_i per unit of that motion; the one with the least travel left to its
-    bound, within ``max_displacement_m`` of motion, stops there."""
+    bound, within ``max_displacement_m`` of motion, stops there (``skip`` (M,): swings whose
+    stop did not help before)."""
     r = law.part
     direction = np.concatenate([r[:3], r[3:] / fx.length_m])
     size = float(np.linalg.norm(direction[:3]) + fx.length_m * np.linalg.norm(direction[3:]))
@@ -261,6 +262,8 @@ def _stop_ahead(fx: ForwardFixture, s: ForwardState, law: ArmLaw,
     left = np.where(rate > 0, rows.upper[:, 0] - swing, rows.lower[:, 0] - swing)
     with np.errstate(divide="ignore", invalid="ignore"):
         distance = np.where((stop == 0) & (rate != 0), left / rate, np.inf)
+    if skip is not None:
+        distance[skip] = np.inf
     distance[distance < 0] = np.inf
     first = int(np.argmin(distance))
     if not distance[first] <= max_displacement_m:
@@ -272,11 +275,12 @@ def _stop_ahead(fx: ForwardFixture, s: ForwardState, law: ArmLaw,
 
 def _load_step(fx: ForwardFixture, start: ForwardState, tol_N: float,
                max_displacement_m: float, min_step: float,
-               seen: BoolArray | None = None) -> _StepResult:
+               seen: BoolArray | None = None, futile: BoolArray | None = None) -> _StepResult:
     """Newton on one load step from the equilibrium ``start``: (outcome fields) or a failure.
 
     The swings' stop set changes inside (:func:`_stop_changes`), at most ``MAX_SWITCHES`` times;
-    ``seen`` (M,) gains every swing that reached a stop on the way (updated in place).
+    ``seen`` (M,) gains every swing that reached a stop on the way, ``futile`` (M,) every
+    swing whose stop ahead (:func:`_stop_ahead`) did not help (both updated in place).
     """
     s, inner, sigma_r = start, 0, start.sigma
     law = linearise(fx, s)
@@ -296,9 +300,11 @@ def _load_step(fx: ForwardFixture, start: ForwardState, tol_N: float,
         inner += steps
         if not ok:
             if before is not None:  # the stop ahead did not help: it is not what is missing
+                if futile is not None:
+                    futile |= (s.stops() != 0) & (before[0].stops() == 0)
                 s, law = before
             else:
-                ahead = (_stop_ahead(fx, s, law, max_displacement_m)
+                ahead = (_stop_ahead(fx, s, law, max_displacement_m, futile)
                          if switches < MAX_SWITCHES else None)
                 if ahead is not None:  # the unbalance drives the part until a swing stops it
                     before = (s, law)
@@ -375,11 +381,11 @@ def _steps(fixture_at: Callable[[float], ForwardFixture], start: ForwardState,
     slip: BoolArray = np.zeros(count, dtype=bool)
     why = ""
     failed: IntArray | None = None
-    seen = np.zeros(count, dtype=bool)
+    seen, futile = np.zeros(count, dtype=bool), np.zeros(count, dtype=bool)
     while lam < 1.0:
         step = min(step, 1.0 - lam)
         new, new_law, its, ins, new_slip, why = _load_step(
-            fixture_at(lam + step), s, tol_N, max_displacement_m, min_step, seen)
+            fixture_at(lam + step), s, tol_N, max_displacement_m, min_step, seen, futile)
         outer, inner = outer + its, inner + ins
         if not why:
             s, law, slip, lam = new, new_law, new_slip, lam + step
