@@ -63,13 +63,13 @@ def main() -> None:
         forward = _times(lambda fx=fx, o=options: solve_forward(fx, o), repeats)
         stick = _times(lambda fx=light, o=options: solve_forward(fx, o), repeats)
         g = touched.gravity_mps2[0]
-        interval = _times(lambda fx=touched, f=out.state.f: limits.admissible_interval(
-            fx, arms, g, fx.torque_Nm, f), max(repeats // 5, 2))
+        interval = _times(lambda fx=touched, f=out.state.f, a=arms, g=g:
+                          limits.admissible_interval(fx, a, g, fx.torque_Nm, f),
+                          max(repeats // 5, 2))
         pressures, chambers = statics.pressure_Pa, statics.chamber
         check = hold(scenario, pressures, chambers=chambers, arms=arms)
-        whole = _times(lambda s=scenario, p=pressures, c=chambers: hold(s, p, chambers=c,
-                                                                         arms=arms),
-                       max(repeats // 5, 2))
+        whole = _times(lambda s=scenario, p=pressures, c=chambers, a=arms:
+                       hold(s, p, chambers=c, arms=a), max(repeats // 5, 2))
         problem = scenario.problem()
         optimizer = _times(lambda p=problem: twin.solve(p), repeats)
         rows.append((name, out.converged, slipping, forward, out_light, stick, optimizer,

@@ -144,12 +144,11 @@ def test_a_roll_longer_than_a_day_is_refused(rolling):
 
 @pytest.mark.slow
 def test_the_part_lost_at_89_deg_is_said(root, tmp_path, capsys):
-    """`twin roll scenarios/experiment-2t.toml` (the optimizer's bare pressures, 100 deg
-    here): a pad slips at once and the part is lost near 89 deg, said in the lines and the
-    JSON; exit 3."""
+    """`twin roll scenarios/experiment-2t.toml` (the optimizer's bare pressures): a pad slips
+    at once and the part is lost near 89 deg, said in the lines and the JSON; exit 3."""
     out = tmp_path / "roll.json"
-    code = main(["roll", str(root / "scenarios" / "experiment-2t.toml"), "--turn", "100",
-                 "--no-progress", "--json", str(out)])
+    code = main(["roll", str(root / "scenarios" / "experiment-2t.toml"), "--no-progress",
+                 "--json", str(out)])
     text = capsys.readouterr().out
     assert code == 3
     data = json.loads(out.read_text())

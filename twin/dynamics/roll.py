@@ -346,14 +346,14 @@ def _integrate(setup: RollSetup, scenario, rtol: float, progress: bool):
                     if log.first_slip_time_s is None:  # the pad that had slid most
                         slid = np.linalg.norm(state.sigma - sigma_rest, axis=1)
                         log.first_slip_time_s, log.first_slip_clamp = t, int(np.argmax(slid))
-        if (c % per_cycle == 0 and (c // per_cycle) % every == 0) or t >= T:
-            if out.k < len(out.data["held"]):
-                n_ref, p_ref, _ = loop.targets.at(t)
-                out.add(time_s=t, angle_rad=theta, rate_radps=omega, accel_radps2=alpha,
-                        wrench_N=w, gravity_mps2=gamma, target_N=n_ref,
-                        target_pressure_Pa=p_ref, forces_N=forces, Y=y,
-                        valve=loop.controls(t, y)[0], slips_m=state.sigma if held else np.nan,
-                        displacement=moved, held=held)
+        output = (c % per_cycle == 0 and (c // per_cycle) % every == 0) or t >= T
+        if output and out.k < len(out.data["held"]):
+            n_ref, p_ref, _ = loop.targets.at(t)
+            out.add(time_s=t, angle_rad=theta, rate_radps=omega, accel_radps2=alpha,
+                    wrench_N=w, gravity_mps2=gamma, target_N=n_ref,
+                    target_pressure_Pa=p_ref, forces_N=forces, Y=y,
+                    valve=loop.controls(t, y)[0], slips_m=state.sigma if held else np.nan,
+                    displacement=moved, held=held)
 
     check(0, 0.0, y0)
     method = {"Radau": Radau, "BDF": BDF}[po.integrator]

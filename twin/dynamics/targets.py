@@ -216,7 +216,6 @@ class TargetStream:
         lo = max(index * self.window - self.overlap, 0)
         hi = min((index + 1) * self.window + self.overlap + 1, self.count)
         k = np.arange(lo, hi)
-        t = self.time(k)
         parts, start, first = [], None, lo
         if self._cache is not None:
             c0, cached = self._cache

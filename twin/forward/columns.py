@@ -12,7 +12,7 @@ empty or not computed), ``load_factor`` (= lambda_max), ``max_cone_use``, ``slip
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from functools import lru_cache
+from functools import lru_cache, partial
 from typing import Any
 
 import numpy as np
@@ -32,7 +32,8 @@ def _design(text: str) -> tuple[Any, tuple[str, ...]] | None:
     outcome = run(scenario_from_dict(json.loads(text)))
     if not outcome.feasible:
         return None
-    return outcome.statics.pressure_Pa.copy(), tuple(outcome.statics.chamber)
+    statics: Any = outcome.statics
+    return statics.pressure_Pa.copy(), tuple(statics.chamber)
 
 
 def design_pressures(scenario: Any) -> tuple[Any, tuple[str, ...]] | None:
@@ -43,6 +44,22 @@ def design_pressures(scenario: Any) -> tuple[Any, tuple[str, ...]] | None:
 
 def _finite(value: float | None) -> float:
     return np.nan if value is None or not np.isfinite(value) else float(value)
+
+
+def _state(r: HoldResult, i: int) -> str:
+    return r.states[i]
+
+
+def _cone_use(r: HoldResult, i: int) -> float:
+    return _finite(float(r.cone_use[i]))
+
+
+def _normal(r: HoldResult, i: int) -> float:
+    return float(r.normal_forces_N[i])
+
+
+def _pressure(r: HoldResult, i: int) -> float:
+    return float(r.pressures_Pa[i])
 
 
 def hold_columns(cases: Sequence[int], inputs: dict[str, Any],
@@ -80,9 +97,8 @@ def hold_columns(cases: Sequence[int], inputs: dict[str, Any],
     cols["message"] = ("str", np.array([r if isinstance(r, str) else r.message
                                         for r in results], dtype=object))
     for i, name in enumerate(clamp_names):
-        cols[f"{name}.state"] = ("str", text(lambda r, i=i: r.states[i]))
-        cols[f"{name}.cone_use"] = ("float", each(lambda r, i=i: _finite(r.cone_use[i])))
-        cols[f"{name}.normal_N"] = ("float", each(lambda r, i=i: float(r.normal_forces_N[i])))
-        cols[f"{name}.set_pressure_Pa"] = ("float", each(lambda r, i=i:
-                                                         float(r.pressures_Pa[i])))
+        cols[f"{name}.state"] = ("str", text(partial(_state, i=i)))
+        cols[f"{name}.cone_use"] = ("float", each(partial(_cone_use, i=i)))
+        cols[f"{name}.normal_N"] = ("float", each(partial(_normal, i=i)))
+        cols[f"{name}.set_pressure_Pa"] = ("float", each(partial(_pressure, i=i)))
     return cols

@@ -26,10 +26,14 @@ the part's Newton iteration. The return map runs in the C core (``twin/native/co
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from .. import _core
+from .system import Array, BoolArray
+
+ReturnMap = tuple[Array, Array, BoolArray, Array, BoolArray]
 
 MAX_ITER = 30
 
@@ -44,19 +48,20 @@ class PadLaw:
         A: T^T L, (M, 2, 2) [N/m]; c: L^T z, (M, 2) [N/m].
     """
 
-    gain: np.ndarray
-    tangents: np.ndarray
-    normals: np.ndarray
-    A: np.ndarray
-    c: np.ndarray
+    gain: Array
+    tangents: Array
+    normals: Array
+    A: Array
+    c: Array
 
     @classmethod
-    def build(cls, gain, tangents, normals) -> PadLaw:
+    def build(cls, gain: Array, tangents: Array, normals: Array) -> PadLaw:
         A = np.einsum("mka,mkb->mab", tangents, gain)
         return cls(gain, tangents, normals, A, np.einsum("mka,mk->ma", gain, normals))
 
 
-def return_map(f_b, law: PadLaw, mu: float, sigma_c, sigma_r=None, tol_m: float = 1e-13):
+def return_map(f_b: Array, law: PadLaw, mu: float, sigma_c: Array, sigma_r: Array | None = None,
+               tol_m: float = 1e-13) -> ReturnMap:
     """Slip of every pad for the forces f_b (M, 3) [N] at slip sigma_c (M, 2) [m].
 
     Args:
@@ -76,15 +81,18 @@ def return_map(f_b, law: PadLaw, mu: float, sigma_c, sigma_r=None, tol_m: float 
     count = len(sigma_c)
     sigma, force, d_sigma = np.empty((count, 2)), np.empty((count, 3)), np.empty((count, 2, 3))
     slip, ok = np.empty(count, np.int32), np.empty(count, np.int32)
-    dense = lambda a: np.ascontiguousarray(a, dtype=float)
+
+    def dense(a: Any) -> Array:
+        return np.ascontiguousarray(a, dtype=float)
+
     _core.return_map(dense(law.gain), dense(law.tangents), dense(law.normals), dense(law.A),
                      dense(law.c), dense(f_b), float(mu), dense(sigma_c), dense(sigma_r),
                      float(tol_m), MAX_ITER, sigma, force, slip, d_sigma, ok)
     return sigma, force, slip.astype(bool), d_sigma, ok.astype(bool)
 
 
-def return_map_numpy(f_b, law: PadLaw, mu: float, sigma_c, sigma_r=None,
-                     tol_m: float = 1e-13):
+def return_map_numpy(f_b: Array, law: PadLaw, mu: float, sigma_c: Array,
+                     sigma_r: Array | None = None, tol_m: float = 1e-13) -> ReturnMap:
     """:func:`return_map` in numpy (every slipping pad iterated until all have converged)."""
     T, z, A, c, gain = law.tangents, law.normals, law.A, law.c, law.gain
     sigma_r = np.zeros_like(sigma_c) if sigma_r is None else sigma_r
@@ -104,24 +112,28 @@ def return_map_numpy(f_b, law: PadLaw, mu: float, sigma_c, sigma_r=None,
     return sigma, force, slip, d_sigma, converged
 
 
-def _norm2(v):
+def _norm2(v: Array) -> Array:
     """|v| of each row of v (k, 2)."""
     return np.hypot(v[:, 0], v[:, 1])
 
 
-def _solve2(M, b):
+def _solve2(M: Array, b: Array) -> Array:
     """M^-1 b for k 2 x 2 systems by Cramer's rule: M (k, 2, 2), b (k, 2) or (k, 2, r).
 
     np.linalg.solve's dispatch costs more than the arithmetic for the few slipping pads."""
+    a: Array
+    bb: Array
+    c: Array
+    d: Array
     a, bb, c, d = M[:, 0, 0], M[:, 0, 1], M[:, 1, 0], M[:, 1, 1]
-    det = a * d - bb * c
+    det: Array = a * d - bb * c
     if b.ndim == 3:
         a, bb, c, d, det = (x[:, None] for x in (a, bb, c, d, det))
     return np.stack([(d * b[:, 0] - bb * b[:, 1]) / det, (a * b[:, 1] - c * b[:, 0]) / det],
                     axis=1)
 
 
-def _jacobian(A, c, unit, rho, n, mu):
+def _jacobian(A: Array, c: Array, unit: Array, rho: Array, n: Array, mu: float) -> Array:
     """dF/ds of F(s) = t_s + A s + mu n(s) s/|s|, (k, 2, 2)."""
     g = mu * np.maximum(n, 0.0)
     across = np.eye(2) - unit[:, :, None] * unit[:, None, :]
@@ -129,12 +141,13 @@ def _jacobian(A, c, unit, rho, n, mu):
     return dF + (g / rho)[:, None, None] * across
 
 
-def _slip(t_s, n_s, A, c, T, z, mu, tol_m):
+def _slip(t_s: Array, n_s: Array, A: Array, c: Array, T: Array, z: Array, mu: float,
+          tol_m: float) -> tuple[Array, Array, BoolArray]:
     """Solve t_s + A s + mu (n_s + c.s) s/|s| = 0 for the slipping pads (Newton in 2D)."""
     stiffness = 0.5 * (A[:, 0, 0] + A[:, 1, 1])
     size = _norm2(t_s)
     s = -(t_s / size[:, None]) * ((size - mu * np.maximum(n_s, 0.0)) / stiffness)[:, None]
-    ok = np.zeros(len(size), dtype=bool)
+    ok: BoolArray = np.zeros(len(size), dtype=bool)
     for _ in range(MAX_ITER):
         rho = _norm2(s)
         unit = s / rho[:, None]

@@ -22,10 +22,10 @@ from .newton import NewtonOutcome, solve, touch
 from .options import ForwardOptions, forward_options
 from .result import HoldResult, SlipMode
 from .system import (
+    LIFTED,
     Array,
     ForwardFixture,
     ForwardState,
-    LIFTED,
     IntArray,
     Travel,
     equilibrium,
@@ -246,7 +246,7 @@ def _shown_load(fx: ForwardFixture, f_touch: Array, share: float, reached: float
     (share NaN) W0 + reached (w - W0), W0 the touch wrench."""
     if np.isfinite(share):
         return share * fx.wrench_N
-    start = np.einsum("mkj,mk->j", fx.B, f_touch)
+    start: Array = np.einsum("mkj,mk->j", fx.B, f_touch)
     return start + reached * (fx.wrench_N - start)
 
 
@@ -277,9 +277,9 @@ def _shown(fx: ForwardFixture, arms: Any, gravity: Array, interval: limits.Inter
                 "limit state: the least share of the load the pressures balance")
         return (state.forces_N, what, float(state.value), mode,
                 tuple("slip" if name in pads else "stick" for name in names))
-    return (out.state.f, f"the forward solve's last equilibrium, {100 * out.reached:.1f} % of "
-            "the way through the loading path (no equilibrium beyond)", float("nan"),
-            _motion_mode(out, names, fx), states)
+    what = (f"the forward solve's last equilibrium, {100 * out.reached:.1f} % of the way "
+            "through the loading path (no equilibrium beyond)")
+    return out.state.f, what, float("nan"), _motion_mode(out, names, fx), states
 
 
 def cone_use(mu: float, normal: Array, tangential: Array) -> Array:

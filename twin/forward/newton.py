@@ -12,8 +12,11 @@ every pad by its return map (:mod:`.coulomb`), the part's displacement step by a
 iteration on equilibrium with the consistent tangent and a backtracking line search on
 :math:`\lVert \sum_i B_i^T f_i - w \rVert`. Stick/slip is decided inside, so the outer
 iteration converges like Newton's (3 to 5 steps). A swing that passes an end of its travel
-stops there (:mod:`.system`); at the equilibrium a stop that pulls lets go again. A part that cannot be held shows as an inner
-iteration that cannot reduce the unbalanced wrench, or a displacement growing without bound.
+stops there (:mod:`.system`); at the equilibrium a stop that pulls lets go again, and a pad at
+its stop that would pull the part lifts off. When the pads cannot balance the load, the swing
+the unbalance would first bring to a stop is tried at that stop (a force source pushing the
+part until its own stop holds it). A part that cannot be held shows as an inner iteration
+that cannot reduce the unbalanced wrench, or a displacement growing without bound.
 """
 
 from __future__ import annotations
@@ -26,13 +29,13 @@ import numpy as np
 from ..arm.compliance import arm_tangent, balance_jacobian, closure_gradient
 from .coulomb import PadLaw, return_map
 from .system import (
-    Array,
+    LIFTED,
     ArmLaw,
+    Array,
     BoolArray,
     ForwardFixture,
     ForwardState,
     IntArray,
-    LIFTED,
     linearise,
     wrench_scaled,
 )
@@ -199,7 +202,7 @@ def _part_step(fx: ForwardFixture, s: ForwardState, law: ArmLaw, sigma_r: Array,
 
 def _homotopy(fx: ForwardFixture, step_law: _Step, tol_N: float, min_step: float) -> _Newton6:
     """Newton on sum B^T f(dd) = w through a homotopy on the unbalance at dd = 0."""
-    dd = np.zeros(6)
+    dd: Array = np.zeros(6)
     sigma, f, slip, _, _ = _forces(fx, step_law, dd)
     start = _unbalance(fx, f)
     lam, step, total = 0.0, 1.0, 0
@@ -290,7 +293,8 @@ def _load_step(fx: ForwardFixture, start: ForwardState, tol_N: float,
     before: tuple[ForwardState, ArmLaw] | None = None  # the iterate before a stop ahead
     for it in range(MAX_OUTER):
         if law.error_N < tol_N:
-            change = _stop_changes(fx, s, law, True, tol_Nm, tol_N) if switches < MAX_SWITCHES else None
+            change = (_stop_changes(fx, s, law, True, tol_Nm, tol_N)
+                      if switches < MAX_SWITCHES else None)
             if change is None:
                 return s, law, it, inner, slip, ""
             s, switches = replace(s, stop=change), switches + 1
@@ -318,7 +322,8 @@ def _load_step(fx: ForwardFixture, start: ForwardState, tol_N: float,
         q = s.q + law.pose_step + np.einsum("mkj,mj->mk", law.pose_gain, move)
         s = ForwardState(q, f, sigma, s.d + dd, s.stop)
         law = linearise(fx, s)
-        change = _stop_changes(fx, s, law, False, tol_Nm, tol_N) if switches < MAX_SWITCHES else None
+        change = (_stop_changes(fx, s, law, False, tol_Nm, tol_N)
+                  if switches < MAX_SWITCHES else None)
         if change is not None:  # a swing passed its stop: it stops there, Newton goes on
             if seen is not None:
                 seen |= change != 0

@@ -66,7 +66,7 @@ def validate_table(model: type[Model], data: dict[str, Any], prefix: str) -> Mod
     try:
         return model.model_validate(dict(data))
     except ValidationError as exc:
-        first = exc.errors()[0]
+        first: dict[str, Any] = dict(exc.errors()[0])
         where = field_name(first["loc"], root="")
         raise ScenarioError(f"{prefix}.{where}" if where else prefix, reason(first)) from exc
 

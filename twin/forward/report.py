@@ -24,13 +24,14 @@ def hold_table(r: HoldResult) -> str:
     headers = ["clamp", "pressure [bar]", f"normal [{unit}]", f"tangential [{unit}]",
                "cone use [%]", "state", "slip [mm]", "swing [mrad]"]
     stop = np.zeros(r.count, int) if r.stop_state is None else np.asarray(r.stop_state)
-    compare = r.target_forces_N is not None
-    if compare:
+    targets = r.target_forces_N
+    compare = targets is not None
+    if targets is not None:
         headers += [f"target normal [{unit}]", f"target tangential [{unit}]", "target cone use [%]"]
         problem = r.scenario.problem()
         z = problem.frames.normals
-        target_n = np.einsum("mk,mk->m", r.target_forces_N, z)
-        target_t = np.linalg.norm(r.target_forces_N - target_n[:, None] * z, axis=1)
+        target_n = np.einsum("mk,mk->m", targets, z)
+        target_t = np.linalg.norm(targets - target_n[:, None] * z, axis=1)
     rows = []
     for i, name in enumerate(r.names):
         pressure = f"{r.pressures_Pa[i] / BAR:.3f}" + (" (return)" if r.chambers[i] == "return"

@@ -53,6 +53,7 @@ their stops are not modelled.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -60,7 +61,8 @@ import numpy.typing as npt
 from ..arm.compliance import arm_tangent, balance_jacobian, closure_gradient, swing_path
 from ..arm.geometry import ArmArrays
 
-Array = npt.NDArray[np.float64]
+Array = npt.NDArray[np.floating[Any]]
+"""Float arrays (float64 throughout; numpy's stubs type some results as any floating)."""
 IntArray = npt.NDArray[np.int8]
 BoolArray = npt.NDArray[np.bool_]
 LIFTED = 2
@@ -269,7 +271,7 @@ def linearise(fx: ForwardFixture, s: ForwardState, extra: Array | None = None) -
             jac[at, 4:7, 4:7] = np.eye(3)
             rhs[at, 4:7, 1:] = 0.0
     rhs[:, :, 0] = -res
-    sol = np.linalg.solve(jac, rhs)
+    sol = np.asarray(np.linalg.solve(jac, rhs), dtype=np.float64)
     pose = s.q + beta[:, None] * path_q
     return ArmLaw(res, equilibrium(fx, s.f), sol[:, 4:7, 0], sol[:, :4, 0], sol[:, 4:7, 1:4],
                   sol[:, :4, 1:4], v, sol[:, :, 4:] if more else None, pose, t.tau[:, 0].copy())

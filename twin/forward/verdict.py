@@ -139,67 +139,71 @@ def _names(items: tuple[str, ...]) -> str:
 def decide(e: Evidence) -> Verdict:
     """The verdict of the evidence (module doc)."""
     reasons: list[tuple[str, str]] = []
+
+    def add(kind: str, text: str) -> None:
+        reasons.append((kind, text))
+
     interval = interval_text(e.lambda_min, e.lambda_max)
     side = None
     if e.lifted:
-        reasons.append(("not_held", f"{_names(e.lifted)} do not press on the part at these "
+        add("not_held", f"{_names(e.lifted)} do not press on the part at these "
                         "pressures (the arm's weight lifts the pad: no positive normal force at "
-                        "the touch)"))
+                        "the touch)")
     if e.empty:
-        reasons.append(("not_held", "no force state at these pressures is statically "
-                        "admissible for any share of the load"))
+        add("not_held", "no force state at these pressures is statically "
+                        "admissible for any share of the load")
     elif e.under_pressure:
         side = "under-pressure"
-        reasons.append(("not_held", f"the load wins: the pressures hold at most "
+        add("not_held", f"the load wins: the pressures hold at most "
                         f"{100 * (e.lambda_max or 0.0):.1f} % of it (lambda_max = "
-                        f"{share_text(e.lambda_max)} < 1)"))
+                        f"{share_text(e.lambda_max)} < 1)")
     elif e.over_pressure:
         side = "over-pressure"
-        reasons.append(("not_held", f"no force state balances the load: the pressures push "
+        add("not_held", f"no force state balances the load: the pressures push "
                         f"the part out (lambda_min = {share_text(e.lambda_min)} > 1: every "
                         f"admissible state carries at least {100 * (e.lambda_min or 0.0):.1f} "
-                        "% of the load)"))
+                        "% of the load)")
     margin = f"{100 * e.margin:g} %"
     if not e.equilibrium:
         where = f" (beyond {100 * e.fraction:.1f} % of the support's release)"
         if e.stops_at_failure:
-            reasons.append(("end_stop", f"{_names(e.stops_at_failure)} at the stop: no "
+            add("end_stop", f"{_names(e.stops_at_failure)} at the stop: no "
                             "equilibrium holds with the swing there (the pad can no longer "
-                            f"follow the part){where}"))
+                            f"follow the part){where}")
         elif e.knife_edge:
-            reasons.append(("indeterminate", f"no equilibrium found, within {margin} of the "
-                            f"limit (lambda in {interval}){where}"))
+            add("indeterminate", f"no equilibrium found, within {margin} of the "
+                            f"limit (lambda in {interval}){where}")
         if e.stops_seen and not e.stops_at_failure:
-            reasons.append(("end_stop", f"{_names(e.stops_seen)} reached the stop on the way "
+            add("end_stop", f"{_names(e.stops_seen)} reached the stop on the way "
                             "and no equilibrium was found beyond (the pad could no longer follow "
-                            f"the part){where}"))
+                            f"the part){where}")
         if not e.stops_at_failure and not e.knife_edge and not side and not e.empty:
-            reasons.append(("not_held", "no equilibrium along the loading path (clamps "
+            add("not_held", "no equilibrium along the loading path (clamps "
                             "closed, then the load)" + (
                                 f", although statically admissible states balance the load "
-                                f"(lambda in {interval})" if e.interval_known else "") + where))
+                                f"(lambda in {interval})" if e.interval_known else "") + where)
     else:
         if e.at_stop:
-            reasons.append(("end_stop", f"{_names(e.at_stop)} at the stop (the stop takes the "
-                            "cylinder's torque beyond what the pad carries)"))
+            add("end_stop", f"{_names(e.at_stop)} at the stop (the stop takes the "
+                            "cylinder's torque beyond what the pad carries)")
         if e.beyond:
-            reasons.append(("end_stop", f"beyond travel: {_names(e.beyond)} (the arm cannot "
-                            "realise this state; those stops are not modelled)"))
+            add("end_stop", f"beyond travel: {_names(e.beyond)} (the arm cannot "
+                            "realise this state; those stops are not modelled)")
         if e.knife_edge:
-            reasons.append(("indeterminate", f"within {margin} of the limit (lambda in "
-                            f"{interval}): the verdict depends on second-order modelling"))
+            add("indeterminate", f"within {margin} of the limit (lambda in "
+                            f"{interval}): the verdict depends on second-order modelling")
         if e.displacement_m > e.tolerance_m:
             how = (f"by slip ({1e3 * e.largest_slip_m:.2f} mm at {e.slip_pad})"
                    if e.moved_by == "slip" else
                    f"by the arms' own compliance (largest slip {1e3 * e.largest_slip_m:.2f} mm)")
-            reasons.append(("moved", f"moved {1e3 * e.displacement_m:.2f} mm at {e.moved_pad}, "
-                            f"beyond the {1e3 * e.tolerance_m:g} mm position tolerance, {how}"))
+            add("moved", f"moved {1e3 * e.displacement_m:.2f} mm at {e.moved_pad}, "
+                            f"beyond the {1e3 * e.tolerance_m:g} mm position tolerance, {how}")
     if not reasons:
         checked = (f"; lambda in {interval}, {margin} margin or more" if e.interval_known
                    else "; no limit analysis")
-        reasons.append(("held", f"equilibrium within {1e3 * e.tolerance_m:g} mm (largest "
+        add("held", f"equilibrium within {1e3 * e.tolerance_m:g} mm (largest "
                         f"{1e3 * e.displacement_m:.2f} mm at {e.moved_pad}), every joint within "
-                        f"travel{checked}"))
+                        f"travel{checked}")
     order = {name: k for k, name in enumerate(("not_held", "end_stop", "indeterminate",
                                                 "moved", "held"))}
     first = min(reasons, key=lambda r: order[r[0]])
