@@ -34,7 +34,8 @@ class RollResult:
         slipped: Some pad slipped (slid more than the tolerance), or the part was lost.
         first_slip_time_s, first_slip_clamp: When and where first (None if not).
         min_margin: Least 1 - cone use of the delivered forces over every check and pad
-            (0: a pad on its cone); -inf when the part is lost at the start.
+            (0: a pad on its cone); -inf when a pad carried tangential force without pressing
+            (or no check ran).
         max_tracking_error_N: Largest |delivered - target| normal force after the first
             settling time, at the samples [N].
         held_at_rest: The forward twin holds the part at rest at the first targets' pressures.
@@ -218,8 +219,9 @@ class RollResult:
         for name, peak, supply in self.over_supply:
             out.append(f"over supply: {name}'s pressure setpoint peaks at {peak / BAR:.3f} bar, "
                        f"above its {supply / BAR:.3f} bar supply (its valve cannot deliver it)")
-        margin = (f"{self.min_margin:+.3f}" if np.isfinite(self.min_margin) else "none (lost "
-                  "at the start)")
+        margin = (f"{self.min_margin:+.3f}" if np.isfinite(self.min_margin) else
+                  "-inf (a pad carried tangential force without pressing)" if self.checks else
+                  "none (no check)")
         out += [
             (f"least slip margin {margin} (1 - cone use, over every check); largest tracking "
              f"error {self.max_tracking_error_N / 1e3:.3f} kN (normal force, after settling)"),

@@ -292,14 +292,15 @@ def _integrate(setup: RollSetup, scenario, rtol: float, progress: bool):
     bar = _Progress(T, progress)
     scale = _Scales(fx, rest.state.f, g0)
 
-    def couple(F, gamma, f) -> None:
-        loop.coupling_N = np.einsum("mk,mk->m", z, f) - loop.arm_normal(F, gamma)
+    def couple(F, gamma, normal) -> None:
+        loop.coupling_N = normal - loop.arm_normal(F, gamma)
 
     def check(c: int, t: float, y: np.ndarray) -> None:
         nonlocal state, previous, held, linear, gains, gains_x, gains_stop, anchor_t
         theta, omega, alpha = profile.at(t)
         w, gamma = roll_wrench_at(mass, com, inertia, g0, theta, omega, alpha, load)
         F = y[n:2 * n]
+        output = (c % per_cycle == 0 and (c // per_cycle) % every == 0) or t >= T
         forces, moved = np.full((n, 3), np.nan), np.full(6, np.nan)
         if held:
             log.checks += 1
@@ -307,14 +308,16 @@ def _integrate(setup: RollSetup, scenario, rtol: float, progress: bool):
             x = np.concatenate([torque, gamma, w])
             full = c == 0 or t >= T or t - anchor_t > STALE_S or scale.changed(x, linear.x)
             if not full:
-                forces, moved = linear.forces(x)
-                use = linear.cone_use(forces)
+                components = linear.components(x)
+                use = linear.use_of(components)
                 if use.max() > NEAR_CONE:
                     full = True
                     log.fallbacks += 1
                 else:
                     log.min_margin = min(log.min_margin, 1.0 - float(use.max()))
-                    couple(F, gamma, forces)
+                    couple(F, gamma, components[:, 0])
+                    if output:
+                        forces, moved = linear.forces(x)
             if full:
                 current = replace(fx, torque_Nm=torque, wrench_N=w,
                                   gravity_mps2=np.broadcast_to(gamma, (n, 3)).copy())
@@ -332,13 +335,13 @@ def _integrate(setup: RollSetup, scenario, rtol: float, progress: bool):
                     elif gains_stop is None:
                         gains_stop = stop
                     linear = linear.anchored(forces, moved, x)
-                    use = linear.cone_use(forces)
+                    use = linear.use_of(linear.c)
                     log.min_margin = min(log.min_margin, 1.0 - float(use.max()))
                     slid = np.linalg.norm(state.sigma - sigma_rest, axis=1)
                     if log.first_slip_time_s is None and slid.max() > po.slip_tolerance_m:
                         log.first_slip_time_s = t
                         log.first_slip_clamp = int(np.argmax(slid > po.slip_tolerance_m))
-                    couple(F, gamma, forces)
+                    couple(F, gamma, linear.c[:, 0])
                 else:
                     held = False
                     log.lost_time_s, log.lost_angle_rad = t, theta
@@ -346,7 +349,6 @@ def _integrate(setup: RollSetup, scenario, rtol: float, progress: bool):
                     if log.first_slip_time_s is None:  # the pad that had slid most
                         slid = np.linalg.norm(state.sigma - sigma_rest, axis=1)
                         log.first_slip_time_s, log.first_slip_clamp = t, int(np.argmax(slid))
-        output = (c % per_cycle == 0 and (c // per_cycle) % every == 0) or t >= T
         if output and out.k < len(out.data["held"]):
             n_ref, p_ref, _ = loop.targets.at(t)
             out.add(time_s=t, angle_rad=theta, rate_radps=omega, accel_radps2=alpha,

@@ -128,8 +128,13 @@ class StickModel:
         A = np.concatenate([direct + NBf @ d_direct, NBf @ S_inv @ scale], axis=1)
         D = np.concatenate([d_direct, S_inv @ scale], axis=1)
         x0 = np.concatenate([self.tau0, self.gamma0, self.w0])
+        frames = np.concatenate([fx.normals[:, None, :], np.swapaxes(fx.tangents, 1, 2)],
+                                axis=1)  # (N, 3, 3): rows z, t1, t2
+        C = np.zeros((3 * m, 3 * m))
+        for i in range(m):
+            C[3 * i:3 * i + 3, 3 * i:3 * i + 3] = frames[i]
         return LinearStick(A, D, self.f0.copy(), self.d0.copy(), x0, fx.normals, fx.tangents,
-                           fx.mu)
+                           fx.mu, C @ A, (C @ self.f0.ravel()).reshape(m, 3), C)
 
     def cone(self, f):
         """(cone use (..., N), estimated slip to get back on the cone (..., N) [m])."""
@@ -150,6 +155,8 @@ class LinearStick:
         D: d d / d x, the part's displacement, (6, N + 9).
         f, d, x: The anchor's forces (N, 3) [N], displacement (6,) and inputs (N + 9,).
         normals, tangents, mu: The contacts, for the cone use.
+        CA, c, C: The same map in contact components (normal, t1, t2) per pad: C A
+            (3N, N + 9), the anchor's components (N, 3), C (3N, 3N) block-diagonal.
     """
 
     A: np.ndarray
@@ -160,11 +167,26 @@ class LinearStick:
     normals: np.ndarray
     tangents: np.ndarray
     mu: float
+    CA: np.ndarray = None
+    c: np.ndarray = None
+    C: np.ndarray = None
 
     def anchored(self, f, d, x) -> LinearStick:
         """The same map anchored at forces f (N, 3), displacement d (6,), inputs x."""
-        return LinearStick(self.A, self.D, np.asarray(f, float), np.asarray(d, float),
-                           np.asarray(x, float), self.normals, self.tangents, self.mu)
+        f = np.asarray(f, float)
+        return LinearStick(self.A, self.D, f, np.asarray(d, float), np.asarray(x, float),
+                           self.normals, self.tangents, self.mu, self.CA,
+                           (self.C @ f.ravel()).reshape(f.shape), self.C)
+
+    def components(self, x):
+        """Each pad's (normal, t1, t2) force (N, 3) [N] at the inputs x: the check's fast path."""
+        return self.c + (self.CA @ (x - self.x)).reshape(self.c.shape)
+
+    def use_of(self, components) -> np.ndarray:
+        """Cone use (N,) of contact components (N, 3); inf where a pad does not press."""
+        n = components[:, 0]
+        t = np.sqrt(components[:, 1] ** 2 + components[:, 2] ** 2)
+        return np.where(n > 0, t / (self.mu * np.where(n > 0, n, 1.0)), np.inf)
 
     def forces(self, x):
         """(forces (N, 3) [N], displacement (6,)) at the inputs x = (tau, gamma, w)."""

@@ -23,6 +23,7 @@ from .options import ForwardOptions, forward_options
 from .result import HoldResult, SlipMode
 from .system import (
     LIFTED,
+    OFF,
     Array,
     ForwardFixture,
     ForwardState,
@@ -118,7 +119,7 @@ def _stop_names(names: tuple[str, ...], stop: IntArray | None) -> tuple[str, ...
     if stop is None:
         return ()
     return tuple(f"{names[i]} swing" + (" (lifted)" if stop[i] == LIFTED else "")
-                 for i in np.flatnonzero(stop))
+                 for i in np.flatnonzero((stop != 0) & (stop != OFF)))
 
 
 def hold(scenario: Any, pressures_Pa: Any, *, chambers: Any = None, wrench_N: Any = None,
@@ -185,7 +186,8 @@ def hold(scenario: Any, pressures_Pa: Any, *, chambers: Any = None, wrench_N: An
         tolerance_m=options.position_tolerance_m,
         largest_slip_m=float(slip_size.max()), slip_pad=names[int(np.argmax(slip_size))],
         fraction=out.reached,
-        lifted=tuple(name for name, value in zip(names, n_touch) if value <= 0),
+        lifted=tuple(name for i, (name, value) in enumerate(zip(names, n_touch))
+                     if value <= 0 or (out.converged and reach.stop[i] == OFF)),
         stops_seen=() if out.converged or out.stops_seen is None else
         tuple(f"{names[i]} swing" for i in np.flatnonzero(out.stops_seen)),
     )
@@ -201,7 +203,8 @@ def hold(scenario: Any, pressures_Pa: Any, *, chambers: Any = None, wrench_N: An
                                         options.verdict_margin)
     normal, tangential = _normal_tangential(fx, f)
     check = arms.statics_batch(f[None], fx.gravity_mps2[:1])
-    pressure_error = np.abs(check.pressure_Pa[0] - p) / np.maximum(p, 1.0)
+    free = reach.stop == 0 if out.converged and shown == "equilibrium" else np.ones(n, bool)
+    pressure_error = np.abs(check.pressure_Pa[0] - p)[free] / np.maximum(p[free], 1.0)
     message = "; ".join(verdict.reasons)
     return HoldResult(
         scenario=scenario, names=names, pressures_Pa=p, chambers=chambers,
@@ -216,7 +219,7 @@ def hold(scenario: Any, pressures_Pa: Any, *, chambers: Any = None, wrench_N: An
         target_forces_N=None if targets_N is None else np.asarray(targets_N, dtype=float),
         equilibrium_residual_N=float(np.linalg.norm(equilibrium(
             replace(fx, wrench_N=_shown_load(fx, f_touch, share, out.reached)), f))),
-        pressure_residual=float(pressure_error.max()), iterations=out.iterations,
+        pressure_residual=float(pressure_error.max(initial=0.0)), iterations=out.iterations,
         wall_time_s=wall, small_displacement=largest <= options.small_displacement_m,
         gravity_mps2=gravity.copy(),
         verdict=verdict.verdict, reasons=verdict.reasons, failing_side=verdict.failing_side,

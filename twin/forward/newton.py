@@ -30,6 +30,7 @@ from ..arm.compliance import arm_tangent, balance_jacobian, closure_gradient
 from .coulomb import PadLaw, return_map
 from .system import (
     LIFTED,
+    OFF,
     ArmLaw,
     Array,
     BoolArray,
@@ -227,7 +228,8 @@ def _stop_changes(fx: ForwardFixture, s: ForwardState, law: ArmLaw, converged: b
     stops there; at an equilibrium (``converged``), a stop that would pull the swing (its
     torque of the wrong sign, beyond ``tol_Nm`` (M,) [N m]) lets go, a pad at its closing stop
     that would pull the part (normal force below -``tol_N``) lifts off, and a lifted pad whose
-    free swing could follow the part within its travel again touches as a force source."""
+    free swing could follow the part within its travel again touches as a force source; a free
+    pad that would pull lets go of the part (``OFF``) until its cylinder presses it back."""
     rows, stop = fx.rows, s.stops()
     swing = law.pose[:, 0]
     new = stop.copy()
@@ -241,6 +243,8 @@ def _stop_changes(fx: ForwardFixture, s: ForwardState, law: ArmLaw, converged: b
         new[(stop == -1) & (taken > tol_Nm)] = 0
         new[(stop == 1) & (normal < -tol_N)] = LIFTED
         new[(stop == LIFTED) & (swing < rows.upper[:, 0] - STOP_SLACK)] = 0
+        new[(stop == 0) & (normal < -tol_N)] = OFF
+        new[(stop == OFF) & (taken > tol_Nm)] = 0  # the cylinder presses the pad back
     return None if np.array_equal(new, stop) else new
 
 

@@ -44,7 +44,7 @@ def hold_table(r: HoldResult) -> str:
                r.states[i],
                f"{1e3 * np.linalg.norm(r.slip_m[i]):.3f}",
                ("-" if r.joint_positions is None else f"{1e3 * r.joint_positions[i, 0]:.2f}")
-               + {0: "", 1: " (stop)", -1: " (stop)", 2: " (lifted)"}[int(stop[i])]]
+               + {0: "", 1: " (stop)", -1: " (stop)", 2: " (lifted)", 3: " (off)"}[int(stop[i])]]
         if compare:
             row += [f"{target_n[i] / s:.3f}", f"{target_t[i] / s:.3f}",
                     f"{100 * target_t[i] / (problem.mu * target_n[i]):.1f}"]
@@ -99,7 +99,7 @@ def hold_lines(r: HoldResult) -> list[str]:
             and np.any(r.stop_state):
         taken = ", ".join(f"{r.names[i]} {r.stop_torque_Nm[i]:.1f} N m"
                           + (" (pad lifted off)" if r.stop_state[i] == 2 else "")
-                          for i in np.flatnonzero(r.stop_state))
+                          for i in np.flatnonzero(np.isin(r.stop_state, (1, -1, 2))))
         lines.append(f"end stops: the swing's stop takes {taken} (the swing is no longer a "
                      "force source there)")
     if not r.held:
@@ -119,6 +119,7 @@ def hold_lines(r: HoldResult) -> list[str]:
         lines.append(f"forces shown: {r.forces_shown}")
     lines.append(f"checks: equilibrium residual {r.equilibrium_residual_N:.2e} N; arm statics of "
                  f"the shown forces give the set pressures to {r.pressure_residual:.1e} "
-                 f"(relative); forward solve {1e3 * r.wall_time_s:.2f} ms, {r.iterations} "
+                 f"(relative{'; swings at a stop aside' if np.any(r.stop_state) else ''}); "
+                 f"forward solve {1e3 * r.wall_time_s:.2f} ms, {r.iterations} "
                  "Newton steps")
     return lines

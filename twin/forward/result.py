@@ -12,7 +12,7 @@ from .system import Array
 from .verdict import LABELS, VERDICTS, interval_text
 
 BAR = 1e5
-STOP_NAMES = {0: "free", 1: "closing", -1: "opening", 2: "lifted"}
+STOP_NAMES = {0: "free", 1: "closing", -1: "opening", 2: "lifted", 3: "off"}
 """JSON names of ``HoldResult.stop_state``."""
 
 
@@ -74,7 +74,8 @@ class HoldResult:
         equilibrium_residual_N: |sum G_i f_i - share w| of the shown forces (moments over the
             reference length) [N]; share 1 but for a limit state's own share.
         pressure_residual: Largest relative difference between the pressure the arm statics
-            give for the shown forces and the set pressure [-].
+            give for the shown forces and the set pressure, over the swings that are force
+            sources (a swing at its stop delivers less) [-].
         iterations: Newton steps; wall_time_s: the forward solve's wall time [s].
         small_displacement: The displacement is within ``[forward] small_displacement_m``.
         gravity_mps2: Gravity the arms felt, object frame, (3,) [m/s^2] (None: not known).
@@ -93,9 +94,9 @@ class HoldResult:
             stop: adapt, tilt, felt).
         joint_positions: The arms' actual pose, (N, 4) [rad, rad, rad, m].
         stop_torque_Nm: Torque each swing's stop takes, (N,) [N m] (0 where free).
-        stop_state: Each swing free (0), at its closing (+1) or opening (-1) stop, or at its
-            closing stop with the pad lifted off (2), (N,); at the equilibrium, or where the
-            failed solve last tried.
+        stop_state: Each swing free (0), at its closing (+1) or opening (-1) stop, at its
+            closing stop with the pad lifted off (2), or free with the pad off the part (3),
+            (N,); at the equilibrium, or where the failed solve last tried.
         supply_Pa: Each clamp's supply pressure, gauge (N,) [Pa].
         pressure_scale_range: (least, largest) factor on every pressure with which the load
             lies inside the interval with the verdict margin (statically), or None.

@@ -67,6 +67,9 @@ IntArray = npt.NDArray[np.int8]
 BoolArray = npt.NDArray[np.bool_]
 LIFTED = 2
 """``ForwardState.stop`` of a swing at its closing stop whose pad has lost contact."""
+OFF = 3
+"""``ForwardState.stop`` of a free swing whose pad has lost contact: it would have to pull (the
+arm's weight beats the cylinder), so it presses no more."""
 
 
 @dataclass(frozen=True)
@@ -144,8 +147,8 @@ class ForwardFixture:
 class ForwardState:
     """Iterate: q (M, 4), f (M, 3) [N], sigma (M, 2) [m], d (6,) [m, rad]; ``stop`` (M,): each
     swing free (0), at its closing stop (+1, the upper bound of ``swing_limits_rad``), at its
-    opening stop (-1), or at its closing stop with the pad lifted off the part (``LIFTED``);
-    None: all free."""
+    opening stop (-1), at its closing stop with the pad lifted off the part (``LIFTED``), or
+    free with its pad off the part (``OFF``); None: all free."""
 
     q: Array
     f: Array
@@ -254,7 +257,7 @@ def linearise(fx: ForwardFixture, s: ForwardState, extra: Array | None = None) -
     if extra is not None:
         rhs[:, :, 4:] = extra
     if any_stop:
-        at = np.flatnonzero((stop != 0) & (stop != LIFTED))
+        at = np.flatnonzero((stop == 1) | (stop == -1))
         if len(at):  # the stop's row: k (z^T (P - P0 - B d) + z^T v (q_stop - q1))
             limit = np.where(stop[at] > 0, rows.upper[at, 0], rows.lower[at, 0])
             res[at, 4] = k[at] * zv[at] * (limit - s.q[at, 0] - beta[at])
@@ -264,7 +267,7 @@ def linearise(fx: ForwardFixture, s: ForwardState, extra: Array | None = None) -
             jac[at, 4, 4:7] = 0.0
             rhs[at, 4, 1:4] = k[at, None] * z[at]
             rhs[at, 4, 4:] = 0.0
-        at = np.flatnonzero(stop == LIFTED)
+        at = np.flatnonzero((stop == LIFTED) | (stop == OFF))
         if len(at):  # the pad has lost contact: f = 0
             res[at, 4:7] = s.f[at]
             jac[at, 4:7, :] = 0.0
@@ -285,7 +288,7 @@ class Travel:
         pose: The actual pose (M, 4) [rad, rad, rad, m] (joints: swing, adapt, tilt, felt).
         beyond: A joint past its bound, (M, 4) bool (a stopped swing is at its bound, not past).
         stop: The swings' stop state (M,) (0 free, +1 closing stop, -1 opening stop,
-            ``LIFTED``: at the closing stop, the pad off the part).
+            ``LIFTED``: at the closing stop, the pad off the part; ``OFF``: free, the pad off).
         stop_torque_Nm: Torque the swing's stop takes, tau_act - tau_1 (M,) [N m] (0 if free).
     """
 
@@ -302,5 +305,6 @@ def travel(fx: ForwardFixture, s: ForwardState, law: ArmLaw, slack: float = 1e-9
     pose = law.pose
     beyond = (pose < rows.lower - slack) | (pose > rows.upper + slack)
     beyond[:, 0] &= stop == 0
-    reaction = np.where(stop != 0, fx.torque_Nm - law.swing_torque_Nm, 0.0)
+    beyond[stop == OFF] = False  # the pad is off the part: its pose is not the arm's
+    reaction = np.where((stop != 0) & (stop != OFF), fx.torque_Nm - law.swing_torque_Nm, 0.0)
     return Travel(pose, beyond, stop.copy(), reaction)

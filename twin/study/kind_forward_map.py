@@ -125,9 +125,9 @@ def plot(study, table, summary, fig):
               frameon=False)
     ax.set_xlabel("pressure scale on the optimizer's pressures [-]")
     ax.set_ylabel("friction coefficient mu [-]")
-    ax.set_title("forward twin verdicts: held needs an equilibrium within the position tolerance"
-                 ", every joint within travel and the load 2 % inside [lambda_min, lambda_max]",
-                 fontsize=8)
+    ax.set_title("forward twin verdicts; held: an equilibrium within the position tolerance,\n"
+                 "every joint within travel, the load inside [lambda_min, lambda_max] with the "
+                 "verdict margin", fontsize=8)
 
 
 def plt_star():
