@@ -12,7 +12,7 @@ import pytest
 
 import twin
 from twin.cli import main
-from twin.dynamics import roll
+from twin.dynamics import motion_options, roll
 from twin.dynamics.profile import build_profile
 
 
@@ -143,16 +143,25 @@ def test_a_roll_longer_than_a_day_is_refused(rolling):
 
 
 @pytest.mark.slow
-def test_the_part_lost_at_89_deg_is_said(root, tmp_path, capsys):
+def test_the_angle_at_which_the_part_is_lost_is_said(root, tmp_path, capsys):
     """`twin roll scenarios/experiment-2t.toml` (the optimizer's bare pressures): a pad slips
-    at once and the part is lost near 89 deg, said in the lines and the JSON; exit 3."""
+    within 2 deg and later the part is lost, at the profile's angle of that instant, said in
+    the lines and the JSON; exit 3."""
     out = tmp_path / "roll.json"
     code = main(["roll", str(root / "scenarios" / "experiment-2t.toml"), "--no-progress",
                  "--json", str(out)])
     text = capsys.readouterr().out
     assert code == 3
     data = json.loads(out.read_text())
-    assert data["lost"] and 80.0 < data["lost_angle_deg"] < 95.0
+    assert data["lost"] and 30.0 < data["lost_angle_deg"] < 360.0
+    assert data["first_slip_time_s"] < data["lost_time_s"]
+    mo = motion_options(twin.load_scenario(root / "scenarios" / "experiment-2t.toml"))
+    p = build_profile(np.radians(mo.turn_deg), np.radians(mo.rate_deg_per_s),
+                      np.radians(mo.accel_deg_per_s2), np.radians(mo.jerk_deg_per_s3),
+                      mo.settle_s)
+    angle = np.degrees(p(np.array([data["lost_time_s"]]))[0][0])
+    assert data["lost_angle_deg"] == pytest.approx(angle, abs=1e-9)
+    assert np.degrees(p(np.array([data["first_slip_time_s"]]))[0][0]) < 2.0
     assert f"the part is lost at {data['lost_angle_deg']:.1f} deg" in text
 
 

@@ -183,10 +183,12 @@ class LinearStick:
         return self.c + (self.CA @ (x - self.x)).reshape(self.c.shape)
 
     def use_of(self, components) -> np.ndarray:
-        """Cone use (N,) of contact components (N, 3); inf where a pad does not press."""
+        """Cone use (N,) of contact components (N, 3); inf where a pad carries a tangential
+        force without pressing, 0 where it carries nothing."""
         n = components[:, 0]
         t = np.sqrt(components[:, 1] ** 2 + components[:, 2] ** 2)
-        return np.where(n > 0, t / (self.mu * np.where(n > 0, n, 1.0)), np.inf)
+        return np.where(n > 0, t / (self.mu * np.where(n > 0, n, 1.0)),
+                        np.where(t > 0, np.inf, 0.0))
 
     def forces(self, x):
         """(forces (N, 3) [N], displacement (6,)) at the inputs x = (tau, gamma, w)."""
@@ -194,8 +196,10 @@ class LinearStick:
         return self.f + (self.A @ dx).reshape(self.f.shape), self.d + self.D @ dx
 
     def cone_use(self, f) -> np.ndarray:
-        """|T^T f| / (mu z^T f) per pad (N,); inf where a pad does not press."""
+        """|T^T f| / (mu z^T f) per pad (N,); inf where a pad carries a tangential force
+        without pressing, 0 where it carries nothing."""
         n = np.einsum("mk,mk->m", self.normals, f)
         t = np.einsum("mka,mk->ma", self.tangents, f)
         size = np.sqrt(t[:, 0] ** 2 + t[:, 1] ** 2)
-        return np.where(n > 0, size / (self.mu * np.where(n > 0, n, 1.0)), np.inf)
+        return np.where(n > 0, size / (self.mu * np.where(n > 0, n, 1.0)),
+                        np.where(size > 0, np.inf, 0.0))
