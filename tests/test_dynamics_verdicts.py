@@ -167,20 +167,24 @@ def test_the_angle_at_which_the_part_is_lost_is_said(root, tmp_path, capsys):
 
 @pytest.mark.slow
 def test_ten_simulated_minutes_stay_in_bounded_memory():
-    """A 600 s roll (360 deg at 0.6 deg/s) peaks under 400 MB of RSS, measured with resource
-    in a subprocess (about 0.21 GB here, the same as a 60 s roll: the targets are solved in
-    windows, the outputs kept at most MAX_SAMPLES)."""
+    """A 600 s roll (360 deg at 0.6 deg/s) after a 62 s one (36 deg) in the same process: the
+    peak RSS (resource, in a subprocess) grows by less than 64 MB from the short roll to the
+    long one, and stays under 600 MB (here 0.20 and 0.21 GB alone): the targets are solved in
+    windows, the outputs kept at most MAX_SAMPLES."""
     code = textwrap.dedent("""
         import resource, twin
         from twin.dynamics import roll
         s = twin.load_scenario("scenarios/roll-2t.toml")
-        r = roll(s, motion={"turn_deg": 360.0, "rate_deg_per_s": 0.6})
-        print(r.simulated_s, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+        for turn in (36.0, 360.0):
+            r = roll(s, motion={"turn_deg": turn, "rate_deg_per_s": 0.6})
+            print(r.simulated_s, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
     """)
     from pathlib import Path
 
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          timeout=3000, check=True, cwd=Path(__file__).resolve().parents[1])
-    simulated, rss_kB = run.stdout.split()
-    assert float(simulated) > 600.0
-    assert int(rss_kB) < 400 * 1024
+    (short_s, short_kB), (long_s, long_kB) = (line.split() for line in run.stdout.split("\n")
+                                              if line.strip())
+    assert float(short_s) < 70.0 and float(long_s) > 600.0
+    assert int(long_kB) - int(short_kB) < 64 * 1024
+    assert int(long_kB) < 600 * 1024

@@ -280,7 +280,6 @@ def _integrate(setup: RollSetup, scenario, rtol: float, progress: bool):
     inertia = inertia_tensor(scenario, mo)
     g0 = np.asarray(scenario.load.gravity_mps2, dtype=float)
     load = None if scenario.load.wrench is None else np.asarray(scenario.load.wrench, float)
-    z = fx.normals
     state, previous = rest.state, fx
     held = True
     gains = StickModel.at(fx, rest.state)  # the stick regime's gains, rebuilt as they age

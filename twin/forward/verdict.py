@@ -147,8 +147,7 @@ def decide(e: Evidence) -> Verdict:
     side = None
     if e.lifted:
         add("not_held", f"{_names(e.lifted)} do not press on the part at these "
-                        "pressures (the arm's weight lifts the pad: no positive normal force at "
-                        "the touch)")
+                        "pressures (the arm's weight beats the cylinder: the pad lifts off)")
     if e.empty:
         add("not_held", "no force state at these pressures is statically "
                         "admissible for any share of the load")
