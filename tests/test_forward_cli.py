@@ -43,13 +43,16 @@ def test_too_little_pressure_exits_3_with_the_slip_mode(root, tmp_path, capsys):
 
 
 @pytest.mark.parametrize("pressures, field", [
-    ("1,2,3", "pressures_Pa"),
-    ("1,1,1,1,1,1,1,nan", "pressures_Pa[7]"),
-    ("1,1,1,1,1,1,1,-2", "pressures_Pa[7]"),
-    ("1,1,x", "--pressures-bar"),
+    ("1,2,3", "--pressures-bar: needs 8"),
+    ("1,1,1,1,1,1,1,nan", "--pressures-bar: value 8"),
+    ("1,1,1,1,1,1,1,-2", "--pressures-bar: value 8: must be >= 0 bar"),
+    ("1,1,x", "--pressures-bar: value 3"),
+    ("1_0,1,1,1,1,1,1,1", "--pressures-bar: value 1"),
+    ("２.６,1,1,1,1,1,1,1", "--pressures-bar: value 1"),
 ])
 def test_bad_pressures_exit_2_naming_the_field(root, capsys, pressures, field):
-    """A wrong count, NaN, a negative or a non-number: exit 2, the field named, no traceback."""
+    """A wrong count, NaN, a negative, a non-number or a non-ASCII spelling: exit 2, the
+    option named with the value's position, no traceback."""
     code = main(["hold", str(root / "scenarios" / "experiment-2t.toml"), "--pressures-bar",
                  pressures])
     err = capsys.readouterr().err

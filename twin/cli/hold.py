@@ -44,18 +44,21 @@ def add_parser(subparsers) -> None:
     p.set_defaults(run=run)
 
 
-def parse_pressures_bar(text: str):
-    """``"1.5,2,2.5"`` -> pressures [Pa]; ScenarioError naming --pressures-bar."""
+def parse_pressures_bar(text: str, count: int):
+    """``"1.5,2,2.5"`` -> pressures [Pa], one per clamp; ScenarioError naming --pressures-bar
+    (plain ASCII decimals only: ``1_0``, ``２.６``, ``inf`` are refused)."""
     import numpy as np
+
+    from ..validation import parse_numbers
 
     from ..errors import ScenarioError
 
-    try:
-        values = [float(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        raise ScenarioError("--pressures-bar", f"must be comma-separated numbers [bar], got "
-                            f"{text!r}") from None
-    return 1e5 * np.array(values)
+    bar = np.array(parse_numbers(text, "--pressures-bar", count))
+    for i, value in enumerate(bar):
+        if value < 0:
+            raise ScenarioError("--pressures-bar", f"value {i + 1}: must be >= 0 bar (gauge), "
+                                f"got {value:g}")
+    return 1e5 * bar
 
 
 def _from_solve(scenario, objective):
@@ -85,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
         chambers, targets = outcome.statics.chamber, outcome.result.forces_N
         print(f"{scenario.name}: the optimizer's pressures ({outcome.objective_kind} objective)")
     else:
-        pressures = parse_pressures_bar(args.pressures_bar)
+        pressures = parse_pressures_bar(args.pressures_bar, scenario.count)
     result = hold(scenario, pressures, chambers=chambers, targets_N=targets)
     print(hold_table(result))
     for line in hold_lines(result):

@@ -72,16 +72,14 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         write_json(args.json, result.to_dict())
     if args.figure:
-        from pathlib import Path
-
         from matplotlib.figure import Figure
 
         from ..dynamics.plots import plot_roll
+        from ..io import save_figure
 
         fig = Figure(figsize=(9, 7.5), layout="constrained")
         plot_roll(result, fig)
-        Path(args.figure).parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(args.figure, dpi=110)
+        save_figure(fig, args.figure, dpi=110)
         print(f"figure: {args.figure}")
     if args.rrd:
         from ..record.roll import record_roll

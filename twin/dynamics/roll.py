@@ -168,8 +168,8 @@ def prepare_roll(scenario, *, motion=None, pneumatics=None, arms=None) -> RollSe
     check_pneumatics(po)
     profile = profile_from_options(mo)
     check_duration(profile)
+    arms = arms or FixtureArms.from_scenario(scenario)  # validates [arm]: bad input first
     scenario_roll_wrench(scenario, mo, 0.0, 0.0, 0.0)  # needs gravity: fail before the work
-    arms = arms or FixtureArms.from_scenario(scenario)
     objective = po.objective or scenario.objective.kind
     stream = TargetStream(scenario, arms, _wrench_of(scenario, mo), profile.duration_s,
                           po.optimizer_rate_Hz, objective, po.target_scale, po.squeeze_Pa)
