@@ -49,9 +49,8 @@ def parse_pressures_bar(text: str, count: int):
     (plain ASCII decimals only: ``1_0``, ``２.６``, ``inf`` are refused)."""
     import numpy as np
 
-    from ..validation import parse_numbers
-
     from ..errors import ScenarioError
+    from ..validation import parse_numbers
 
     bar = np.array(parse_numbers(text, "--pressures-bar", count))
     for i, value in enumerate(bar):
