@@ -2,7 +2,10 @@
 
 ``--pressures-bar P1,P2,...`` gives one gauge pressure per clamp; ``--from-solve`` takes the
 optimizer's own (``--objective KIND``) and compares the actual forces with its targets.
-Exit codes: 0 held, 3 not held (or no targets to take the pressures from), 2 bad input.
+Exit codes: 0 held (the verdict ``held``: an equilibrium within ``[forward]
+position_tolerance_m``, every joint within travel, the load inside its admissible interval
+with ``verdict_margin`` to spare), 3 any other verdict (``moved``, ``end_stop``,
+``indeterminate``, ``not_held``; or no optimizer pressures to check), 2 bad input.
 """
 
 from __future__ import annotations
@@ -15,32 +18,46 @@ OBJECTIVE_NAMES = ("paper", "paper-limited", "min-pressure")
 
 
 def add_parser(subparsers) -> None:
-    p = subparsers.add_parser("hold", help="is the part held at the set pressures (forward twin)")
-    p.add_argument("scenario", help="scenario TOML file")
+    p = subparsers.add_parser(
+        "hold", help="is the part held at the set pressures (forward twin)",
+        description="The forward twin at the set pressures: the actual forces, stick or slip, "
+        "the part's displacement, the arms' travel, the admissible interval [lambda_min, "
+        "lambda_max] and the verdict (held, moved, end_stop, indeterminate, not_held). Exit 0 "
+        "held, 3 otherwise, 2 bad input.")
+    p.add_argument("scenario", help="scenario TOML file (its [forward] table sets "
+                   "position_tolerance_m, default 0.002 m, and verdict_margin, default 0.02)")
     source = p.add_mutually_exclusive_group(required=True)
     source.add_argument("--pressures-bar", metavar="P1,P2,...",
-                        help="gauge pressure of each clamp [bar], comma-separated")
+                        help="gauge pressure of each clamp [bar], comma-separated, one per "
+                        "clamp (no default: this or --from-solve)")
     source.add_argument("--from-solve", action="store_true",
-                        help="the optimizer's pressures (twin solve), compared with its targets")
+                        help="the optimizer's pressures (twin solve), compared with its targets "
+                        "(default: off)")
     p.add_argument("--objective", choices=OBJECTIVE_NAMES, default=None,
-                   help="with --from-solve: the optimizer's objective (default the scenario's)")
-    p.add_argument("--json", metavar="OUT.json", help="write the result as JSON")
-    p.add_argument("--rrd", metavar="PATH.rrd", help="also write a Rerun recording")
+                   help="with --from-solve: the optimizer's objective (default: the "
+                   "scenario's [objective] kind)")
+    p.add_argument("--json", metavar="OUT.json",
+                   help="write the result as JSON (verdict, lambda_min, lambda_max, "
+                   "joints_at_stop, ...; default: none)")
+    p.add_argument("--rrd", metavar="PATH.rrd",
+                   help="also write a Rerun recording (default: none)")
     p.set_defaults(run=run)
 
 
-def parse_pressures_bar(text: str):
-    """``"1.5,2,2.5"`` -> pressures [Pa]; ScenarioError naming --pressures-bar."""
+def parse_pressures_bar(text: str, count: int):
+    """``"1.5,2,2.5"`` -> pressures [Pa], one per clamp; ScenarioError naming --pressures-bar
+    (plain ASCII decimals only: ``1_0``, ``２.６``, ``inf`` are refused)."""
     import numpy as np
 
     from ..errors import ScenarioError
+    from ..validation import parse_numbers
 
-    try:
-        values = [float(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        raise ScenarioError("--pressures-bar", f"must be comma-separated numbers [bar], got "
-                            f"{text!r}") from None
-    return 1e5 * np.array(values)
+    bar = np.array(parse_numbers(text, "--pressures-bar", count))
+    for i, value in enumerate(bar):
+        if value < 0:
+            raise ScenarioError("--pressures-bar", f"value {i + 1}: must be >= 0 bar (gauge), "
+                                f"got {value:g}")
+    return 1e5 * bar
 
 
 def _from_solve(scenario, objective):
@@ -70,7 +87,7 @@ def run(args: argparse.Namespace) -> int:
         chambers, targets = outcome.statics.chamber, outcome.result.forces_N
         print(f"{scenario.name}: the optimizer's pressures ({outcome.objective_kind} objective)")
     else:
-        pressures = parse_pressures_bar(args.pressures_bar)
+        pressures = parse_pressures_bar(args.pressures_bar, scenario.count)
     result = hold(scenario, pressures, chambers=chambers, targets_N=targets)
     print(hold_table(result))
     for line in hold_lines(result):
@@ -81,4 +98,4 @@ def run(args: argparse.Namespace) -> int:
         from ..record.hold import record_hold
 
         print(f"recording: {record_hold(args.rrd, result)}")
-    return EXIT_OK if result.held else EXIT_INFEASIBLE
+    return EXIT_OK if result.verdict == "held" else EXIT_INFEASIBLE

@@ -24,16 +24,17 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import ConfigDict, Field, model_validator
 
 from ..forward.options import validate_table
+from ..validation import StrictTable
 
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 
 
-class _Table(BaseModel):
+class _Table(StrictTable):  # strict numbers, as in [part]
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
@@ -105,6 +106,10 @@ class PneumaticOptions(_Table):
         None, description="The re-solved optimizer's objective (default the scenario's)")
     slip_tolerance_m: Positive = Field(
         1e-4, description="A pad counts as slipping once it has slid this far during the roll")
+    check_Hz: Annotated[float, Field(ge=1, le=20000, allow_inf_nan=False)] | None = Field(
+        None, description="Rate of the slip and forward check [Hz] (the linear stick regime, "
+        "the full forward solve near a cone and at every output sample); default chosen from "
+        "the pressure loop's bandwidth, at least 200 Hz")
 
 
 def motion_options(scenario, **overrides) -> MotionOptions:
