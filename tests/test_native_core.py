@@ -220,3 +220,36 @@ def test_wrong_buffers_are_errors_naming_the_argument(paper):
         core.ints(np.zeros(3, dtype=np.int64), 3, "contact")
     with pytest.raises(ValueError, match="size"):
         native.phi_case(np.ones((4, 2)), 0.4, 1.0, 1.0)
+
+
+def test_the_hot_calls_check_their_arrays_too():
+    """The return map's and the loop's in-line fast paths fall back to the checks that name
+    the argument (a wrong dtype, a short or a read-only output), and compute the same."""
+    from twin.forward.coulomb import PadLaw, return_map
+
+    rng = np.random.default_rng(3)
+    tangents = np.linalg.qr(rng.normal(size=(4, 3, 3)))[0]
+    law = PadLaw.build(rng.normal(size=(4, 3, 2)) * 1e6, tangents[:, :, :2].copy(),
+                       tangents[:, :, 2].copy())
+    f_b, sigma_c = np.tile([1e3, 2e3, 5e3], (4, 1)), np.zeros((4, 2))
+    args = (law.gain, law.tangents, law.normals, law.A, law.c, f_b, 0.4, sigma_c, sigma_c,
+            1e-13, 30)
+
+    def outs(**change):
+        out = {"sigma": np.empty((4, 2)), "force": np.empty((4, 3)),
+               "slipping": np.empty(4, np.intc), "d_sigma": np.empty((4, 2, 3)),
+               "converged": np.empty(4, np.intc)}
+        out.update(change)
+        return out
+
+    good = outs()
+    core.return_map(*args, *good.values())
+    np.testing.assert_array_equal(good["force"], return_map(f_b, law, 0.4, sigma_c)[1])
+    with pytest.raises(ValueError, match="slipping: expected a C-contiguous int32"):
+        core.return_map(*args, *outs(slipping=np.empty(4, np.int64)).values())
+    with pytest.raises(ValueError, match="force: expected 12 values"):
+        core.return_map(*args, *outs(force=np.empty((3, 3))).values())
+    frozen = np.empty((4, 2))
+    frozen.flags.writeable = False
+    with pytest.raises(ValueError, match="sigma: the core writes this array"):
+        core.return_map(*args, *outs(sigma=frozen).values())

@@ -279,6 +279,9 @@ def loop_jacobian(params: np.ndarray, t: float, y: np.ndarray, coupling: np.ndar
 
 # --- the forward twin's pads (coulomb.h) -------------------------------------------------
 
+_twin_return_map = lib.twin_return_map
+
+
 def return_map(gain: np.ndarray, tangents: np.ndarray, normals: np.ndarray, A: np.ndarray,
                c: np.ndarray, f_b: np.ndarray, mu: float, sigma_c: np.ndarray,
                sigma_r: np.ndarray, tol_m: float, max_iter: int, sigma: np.ndarray,
@@ -287,15 +290,37 @@ def return_map(gain: np.ndarray, tangents: np.ndarray, normals: np.ndarray, A: n
     """Coulomb's return map of M pads (``twin_return_map``; M from sigma_c (M, 2)): the pads'
     law (gain (M, 3, 2), tangents (M, 3, 2), normals (M, 3), A (M, 2, 2), c (M, 2)), the forces
     f_b (M, 3) at sigma_c, the last step's slip sigma_r (M, 2); writes sigma (M, 2), force
-    (M, 3), slipping (M, int32), d_sigma (M, 2, 3) and converged (M, int32)."""
+    (M, 3), slipping (M, int32), d_sigma (M, 2, 3) and converged (M, int32).
+
+    A forward solve calls it about a thousand times with one law: the law's struct is kept,
+    and the common case of the other arrays is checked in line."""
     M = sigma_c.size // 2
-    law = _pad_law(M, gain, tangents, normals, A, c)
-    lib.twin_return_map(law, doubles(f_b, 3 * M, "f_b"), mu, doubles(sigma_c, 2 * M, "sigma_c"),
-                        doubles(sigma_r, 2 * M, "sigma_r"), tol_m, max_iter,
-                        writable(sigma, 2 * M, "sigma"), writable(force, 3 * M, "force"),
-                        ints(slipping, M, "slipping", out=True),
-                        writable(d_sigma, 6 * M, "d_sigma"),
-                        ints(converged, M, "converged", out=True))
+    held = _pad_laws
+    if (len(held) == 8 and held[0] == M and held[1] is gain and held[2] is tangents
+            and held[3] is normals and held[4] is A and held[5] is c):
+        law = held[6]
+    else:
+        law = _pad_law(M, gain, tangents, normals, A, c)
+    doubles_in, doubles_out, ints_out = (f_b, sigma_c, sigma_r), (sigma, force, d_sigma), \
+        (slipping, converged)
+    if (all(a.__class__ is _ND and a.dtype is _F64 for a in doubles_in + doubles_out)
+            and all(a.__class__ is _ND and a.dtype is _INT for a in ints_out)):
+        try:
+            v = (_from_buffer(_DOUBLES, f_b, False), _from_buffer(_DOUBLES, sigma_c, False),
+                 _from_buffer(_DOUBLES, sigma_r, False), _from_buffer(_DOUBLES, sigma, True),
+                 _from_buffer(_DOUBLES, force, True), _from_buffer(_CINTS, slipping, True),
+                 _from_buffer(_DOUBLES, d_sigma, True), _from_buffer(_CINTS, converged, True))
+        except ValueError:
+            v = ()
+        if v and tuple(map(len, v)) == (3 * M, 2 * M, 2 * M, 2 * M, 3 * M, M, 6 * M, M):
+            _twin_return_map(law, v[0], mu, v[1], v[2], tol_m, max_iter, *v[3:])
+            return
+    _twin_return_map(law, doubles(f_b, 3 * M, "f_b"), mu, doubles(sigma_c, 2 * M, "sigma_c"),
+                     doubles(sigma_r, 2 * M, "sigma_r"), tol_m, max_iter,
+                     writable(sigma, 2 * M, "sigma"), writable(force, 3 * M, "force"),
+                     ints(slipping, M, "slipping", out=True),
+                     writable(d_sigma, 6 * M, "d_sigma"),
+                     ints(converged, M, "converged", out=True))
 
 
 _pad_laws: tuple[Any, ...] = ()
