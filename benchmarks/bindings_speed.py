@@ -24,7 +24,7 @@ run down). Figures:
   a shared machine moves with the other processes' load by far more than 10 %).
 
 The aim (issue 24): none of the paper's or the roll's figures more than 10 % worse than the
-other commit's, the roll at least 10 x real time (on a quiet machine: roll_speed.py's 360 deg).
+other commit's; the roll's own aim is roll_speed.py's (its full 360 deg roll).
 """
 
 from __future__ import annotations
@@ -298,10 +298,6 @@ def main() -> None:
             worse.append(label)
             mark = "  > 10 % worse"
         print(f"{label + ' [' + unit + ']':42s} {a:10.3f} {b:10.3f} {ratio:11.2f}{mark}")
-    roll = mine.get("roll_realtime") or 0.0
-    print(f"roll at {roll:.1f} x real time on this machine now "
-          f"({'meets' if roll >= 10 else 'misses'} the aim of 10; its ratio to the other "
-          f"commit's is what this run can say)")
     print("none of the compared figures more than 10 % worse" if not worse
           else f"more than 10 % worse: {', '.join(worse)}")
 
