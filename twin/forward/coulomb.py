@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import _core
+from .. import core
 from .system import Array, BoolArray
 
 ReturnMap = tuple[Array, Array, BoolArray, Array, BoolArray]
@@ -85,9 +85,9 @@ def return_map(f_b: Array, law: PadLaw, mu: float, sigma_c: Array, sigma_r: Arra
     def dense(a: Any) -> Array:
         return np.ascontiguousarray(a, dtype=float)
 
-    _core.return_map(dense(law.gain), dense(law.tangents), dense(law.normals), dense(law.A),
-                     dense(law.c), dense(f_b), float(mu), dense(sigma_c), dense(sigma_r),
-                     float(tol_m), MAX_ITER, sigma, force, slip, d_sigma, ok)
+    core.return_map(dense(law.gain), dense(law.tangents), dense(law.normals), dense(law.A),
+                    dense(law.c), dense(f_b), float(mu), dense(sigma_c), dense(sigma_r),
+                    float(tol_m), MAX_ITER, sigma, force, slip, d_sigma, ok)
     return sigma, force, slip.astype(bool), d_sigma, ok.astype(bool)
 
 

@@ -13,27 +13,35 @@ algorithm's name, a :class:`~twin.initial.Start`, or a previous
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import SolverError
 from ..initial import Start, default_start, initial_force, project_to_equilibrium
+from ..initial.cone import WEAK_CLOSURE
 from ..objective import gradient, is_interior, phi
 from ..problem import ForceProblem
+from . import native
 from .backend import STATUSES, Method, MethodOutcome
-from .newton import newton_method
+from .newton import newton_method, newton_outcome
 from .result import ForceResult, History, Iterate
 
+if TYPE_CHECKING:
+    from ..scenario import Scenario
 
-def _flow(name: str):
+
+def _flow(name: str) -> Callable[..., MethodOutcome]:
     """The flow method ``name`` of :mod:`.flow`, imported on first use (it needs scipy.linalg)."""
 
-    def run(problem, x0, **options) -> MethodOutcome:
+    def run(problem: ForceProblem, x0: np.ndarray, **options: Any) -> MethodOutcome:
         from . import flow
 
-        return getattr(flow, name)(problem, x0, **options)
+        outcome: MethodOutcome = getattr(flow, name)(problem, x0, **options)
+        return outcome
 
     return run
 
@@ -52,7 +60,7 @@ METHODS: dict[str, Method] = {
 """Registered methods by name; :func:`solve` picks one with ``method=``."""
 
 
-def _kkt(problem: ForceProblem, x: np.ndarray):
+def _kkt(problem: ForceProblem, x: np.ndarray) -> tuple[float, np.ndarray]:
     g = gradient(x, problem.mu, problem.wp, problem.wi).ravel()
     Q = problem.range_basis
     g_floor = np.sqrt(problem.count) * problem.wp * problem.size * problem.mu  # |grad W_p tr(P)|
@@ -63,7 +71,7 @@ def _kkt(problem: ForceProblem, x: np.ndarray):
     return float(max(dual, primal)), nu
 
 
-def _start(problem: ForceProblem, init, method: str) -> tuple[np.ndarray, str]:
+def _start(problem: ForceProblem, init: Any, method: str) -> tuple[np.ndarray, str]:
     if init is None:
         init = default_start(problem)
     if isinstance(init, str):
@@ -89,9 +97,9 @@ def _start(problem: ForceProblem, init, method: str) -> tuple[np.ndarray, str]:
 
 
 def solve(
-    problem,
+    problem: ForceProblem | Scenario,
     method: str = "newton",
-    init=None,
+    init: Any = None,
     *,
     tol: float | None = None,
     max_iter: int | None = None,
@@ -128,23 +136,36 @@ def solve(
     tol = entry.tol if tol is None else tol
     max_iter = entry.max_iter if max_iter is None else max_iter
     t0 = time.perf_counter()
-    x0, init_name = _start(problem, init, method)
-    if not is_interior(x0, problem.mu):
-        raise SolverError(
-            f"the start from {init_name!r} is not strictly inside every friction cone")
+    cold = (native.solve_cold(problem, tol, max_iter, WEAK_CLOSURE)
+            if method == "newton" and init is None else None)
+    if cold is not None:  # squeeze, start and iterations in one call of the core
+        x0, init_name, phi0 = cold.x0, "closure", cold.phi0
+    else:
+        x0, init_name = _start(problem, init, method)
+        if not is_interior(x0, problem.mu):
+            raise SolverError(
+                f"the start from {init_name!r} is not strictly inside every friction cone")
+        phi0 = float(phi(x0, problem.mu, problem.wp, problem.wi))
 
     history = History()
-    history.append(x0, float(phi(x0, problem.mu, problem.wp, problem.wi)), 0.0)
+    history.append(x0, phi0, 0.0)
     last = {"x": x0}
 
-    def on_iterate(it, x, f, alpha):
+    def on_iterate(it: int, x: np.ndarray, f: float, alpha: float) -> None:
         history.append(x, f, alpha)
         last["x"] = x
         if callback is not None:
             callback(Iterate(it, np.array(x, copy=True), float(f)))
 
     try:
-        out = entry.run(problem, x0, tol=tol, max_iter=max_iter, on_iterate=on_iterate)
+        if method == "newton":  # the core's traced run: the history in one piece, no replay
+            run = cold.run if cold is not None else native.newton(
+                problem, problem.wrench[None], x0[None], tol=tol, max_iter=max_iter, trace=True)
+            out = newton_outcome(run, tol, on_iterate if callback is not None else None)
+            if callback is None:
+                history.extend(run.trace_x, run.trace_phi, run.trace_step)
+        else:
+            out = entry.run(problem, x0, tol=tol, max_iter=max_iter, on_iterate=on_iterate)
     except StopIteration:
         x = np.array(last["x"], copy=True)
         iterations = len(history.objective) - 1
@@ -154,16 +175,19 @@ def solve(
     if method == "newton" and out.status != "converged" and init_name == "warm":
         # A warm start far from the new optimum: start over from the fixture's own start.
         return solve(problem, method, None, tol=tol, max_iter=max_iter, callback=callback)
-    if out.kkt_residual is None:
+    if out.kkt_residual is None or out.multipliers is None:
         kkt, nu = _kkt(problem, out.x)
     else:
         kkt, nu = out.kkt_residual, out.multipliers
     x = np.asarray(out.x)
+    # the core's phi is finite exactly when every contact is strictly inside its cone
+    interior = (math.isfinite(out.objective) if method == "newton"
+                else bool(is_interior(x, problem.mu)))
     return ForceResult(
         problem=problem,
         x=x,
         objective=float(out.objective),
-        converged=out.status == "converged" and bool(is_interior(x, problem.mu)),
+        converged=out.status == "converged" and interior,
         status=out.status,
         message=out.message,
         iterations=int(out.iterations),
