@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _system import require_import, require_program, require_runs
 
 import twin
 from twin.arm import FixtureArms
@@ -86,20 +87,14 @@ def _api_forces(kind: str):
 # --- ecos under env -i ---------------------------------------------------------------------
 
 def _ecos(tmp_path: Path) -> Path:
-    try:
-        import ecospy
-    except ImportError:
-        pytest.skip("ecospy is not installed (pip install ecospy)")
+    ecospy = require_import("ecospy", "tbb")  # its extension needs libtbb.so.12: OSError
     binaries = Path(ecospy.__file__).parent / "binaries"
     target = tmp_path / "ecos"
     shutil.copytree(binaries, target)
     for name in ("ecos", "proxyfmu"):
         path = target / name
         path.chmod(path.stat().st_mode | stat.S_IXUSR)
-    probe = subprocess.run([str(target / "ecos"), "--version"], capture_output=True, text=True,
-                           check=False)
-    if probe.returncode != 0 and "libtbb" in probe.stderr:
-        pytest.skip("ecos needs libtbb (apt-get install -y libtbb12)")
+    require_runs([str(target / "ecos"), "--version"], "tbb")
     return target / "ecos"
 
 
@@ -500,8 +495,7 @@ def test_valgrind_finds_no_error_no_leak_and_no_allocation_per_step(c_master, ki
     """Under valgrind: no invalid access, nothing leaked, and as many heap allocations for 400
     steps as for 40 (min-pressure with its margin at 10 bar, about 20 ms a step natively: 24
     and 8; nothing is allocated inside a step, state rollbacks included)."""
-    if not shutil.which("valgrind"):
-        pytest.skip("valgrind is not installed (apt-get install -y valgrind)")
+    require_program("valgrind", "valgrind")
     master, extra = c_master
     counts, extra = ((400, 40), []) if kind == "paper" else ((24, 8), extra)
 

@@ -160,11 +160,20 @@ sys.meta_path.insert(0, SlowNumpy())
 """
 
 
+def _default_sigint() -> None:
+    """In the child before exec: SIGINT back to its default, whatever the parent inherited."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_during_start_up_is_a_clean_exit(tmp_path):
     """SIGINT while twin imports its numerical packages: exit 130 and one line, no traceback.
 
     A sitecustomize holds the child's first import of numpy (after the verb's own imports have
     begun) until the signal comes, so the test does not race the start-up on a busy machine.
+    The child starts with SIGINT at its default: a test run started in the background by a
+    non-interactive shell (``pytest &``, CI scripts) inherits SIGINT ignored, and a Python
+    started so keeps ignoring it, which made the child sleep through the signal (the 60 s
+    hang seen under load).
     """
     marker = tmp_path / "importing"
     (tmp_path / "sitecustomize.py").write_text(SLOW_NUMPY.format(marker=str(marker)))
@@ -172,7 +181,7 @@ def test_ctrl_c_during_start_up_is_a_clean_exit(tmp_path):
         [str(tmp_path), *filter(None, [os.environ.get("PYTHONPATH")])])}
     process = subprocess.Popen([sys.executable, "-m", "twin.cli", "solve", str(PAPER)],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               env=env)
+                               env=env, preexec_fn=_default_sigint)
     deadline = time.monotonic() + 60
     while not marker.exists() and process.poll() is None and time.monotonic() < deadline:
         time.sleep(0.01)

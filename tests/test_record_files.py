@@ -1,12 +1,11 @@
 """The committed recordings (recordings/*.rrd), their screenshots, and the command that
 regenerates them."""
 
-import ctypes.util
-import glob
 import re
 
 import numpy as np
 import pytest
+from _system import require_vulkan
 from rerun.chunk import RrdReader
 from test_record_static import check_only_what_changes
 
@@ -68,15 +67,9 @@ def test_the_docs_show_a_screenshot_of_each_committed_recording(root):
         assert (width, height) == (1600, 900), (png.name, width, height)
 
 
-def _has_vulkan() -> bool:
-    return bool(ctypes.util.find_library("vulkan")) and bool(
-        glob.glob("/usr/share/vulkan/icd.d/*.json")
-    )
-
-
-@pytest.mark.skipif(not _has_vulkan(), reason="no Vulkan driver for the headless viewer")
 def test_twin_record_renders_screenshots_with_the_viewer(root, tmp_path, capsys):
     """`twin record --screenshots DIR --only experiment-2t.rrd` writes a 1600 x 900 PNG."""
+    require_vulkan()
     code = main(["record", "--out", str(root / "recordings"), "--only", "experiment-2t.rrd",
                  "--screenshots", str(tmp_path)])
     assert code == 0
