@@ -82,6 +82,69 @@ def _processes(chunks: list[Chunk], workers: int) -> Iterator:
                 future.cancel()
 
 
+SCHEDULER_TIMEOUT_S = 5.0
+"""How long reaching a Dask scheduler may take before the address is reported [s]: the TCP
+connection, then the scheduler's handshake, each at most this long (with the start-up, a
+wrong address exits within 15 s)."""
+
+
+def _scheduler_error(address: str, reason: str):
+    from ..errors import ScenarioError
+
+    return ScenarioError(
+        "--scheduler", f"cannot use the Dask scheduler at {address!r}: {reason} (an address is "
+        "tcp://host:port, e.g. tcp://10.0.0.5:8786, or 'local' for a cluster started here)")
+
+
+def _connect(address: str):
+    """A ``distributed.Client`` of the scheduler at ``address``, or a ScenarioError naming the
+    address and the reason within about twice :data:`SCHEDULER_TIMEOUT_S`, never a traceback:
+    not an address, nothing listening, no answer, or something that answers but is not a Dask
+    scheduler (whose reply ``distributed`` would read as a frame of exabytes, or wait on for
+    ever)."""
+    import socket
+    import threading
+    from urllib.parse import urlsplit
+
+    parts = urlsplit(address if "://" in address else f"tcp://{address}")
+    try:
+        host, port = parts.hostname, parts.port
+    except ValueError as exc:  # a port that is not a number
+        raise _scheduler_error(address, f"not an address ({exc})") from None
+    if parts.scheme not in ("tcp", "tls") or not host or port is None:
+        raise _scheduler_error(address, "not an address (tcp://host:port)")
+    try:
+        socket.create_connection((host, port), timeout=SCHEDULER_TIMEOUT_S).close()
+    except OSError as exc:
+        reason = "no answer" if isinstance(exc, TimeoutError) else (exc.strerror or str(exc))
+        raise _scheduler_error(address, f"{host}:{port}: {reason} within "
+                                        f"{SCHEDULER_TIMEOUT_S:g} s") from None
+    outcome: dict = {}
+
+    def connect() -> None:
+        from distributed import Client
+
+        try:
+            outcome["client"] = Client(address, timeout=SCHEDULER_TIMEOUT_S - 1.0)
+        except BaseException as exc:  # noqa: BLE001 - reported below, in the caller's thread
+            outcome["error"] = exc
+
+    thread = threading.Thread(target=connect, name="twin-dask-connect", daemon=True)
+    thread.start()
+    thread.join(SCHEDULER_TIMEOUT_S)
+    if "client" in outcome:
+        return outcome["client"]
+    exc = outcome.get("error")
+    if exc is None:
+        reason = (f"{host}:{port} accepts connections but gives no Dask scheduler's reply "
+                  f"within {SCHEDULER_TIMEOUT_S:g} s (is a scheduler listening there?)")
+    elif isinstance(exc, MemoryError) or "allocate" in str(exc):
+        reason = f"{host}:{port} answers, but not with a Dask scheduler's reply"
+    else:
+        reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    raise _scheduler_error(address, reason)
+
+
 def _dask(chunks: list[Chunk], scheduler, workers: int) -> Iterator:
     from distributed import Client, LocalCluster
     from distributed import as_completed as dask_completed
@@ -93,7 +156,7 @@ def _dask(chunks: list[Chunk], scheduler, workers: int) -> Iterator:
         )
         client = Client(cluster)
     elif isinstance(scheduler, str):
-        client = Client(scheduler)
+        client = _connect(scheduler)
     else:
         client = scheduler  # a distributed.Client
     try:
@@ -138,6 +201,18 @@ def run_study(
         mode: ``"batch"`` or ``"per-case"`` (one cold twin.solve per case: the baseline).
         on_chunk: Called with each finished chunk's rows after they are stored.
     """
+    opened = None
+    if isinstance(scheduler, str) and scheduler != "local":
+        scheduler = opened = _connect(scheduler)  # a wrong address fails before any work
+    try:
+        return _run(study, out, workers, scheduler, chunk_size, restart, progress, mode,
+                    on_chunk)
+    finally:
+        if opened is not None:
+            opened.close()
+
+
+def _run(study, out, workers, scheduler, chunk_size, restart, progress, mode, on_chunk):
     t0 = time.perf_counter()
     seconds: dict[str, float] = defaultdict(float)
     cases = case_table(study)
