@@ -28,6 +28,7 @@ from tqdm import tqdm
 
 import twin
 from twin.arm import FixtureArms
+from twin.docs import timings
 from twin.initial.cone import closure_start
 from twin.solvers.newton import newton_batch
 
@@ -48,6 +49,7 @@ def main() -> None:
     parser.add_argument("--cases", type=int, default=2000, help="batch size B (default 2000)")
     parser.add_argument("--serial", type=int, default=40, help="cases run one by one (default 40)")
     parser.add_argument("--quick", action="store_true", help="100 cases, 10 serial (for CI)")
+    timings.add_save_argument(parser)
     args = parser.parse_args()
     if args.quick:
         args.cases, args.serial = 100, 10
@@ -120,6 +122,10 @@ def main() -> None:
         f"{chain_rate * chain_ms / 1e3:.0f} x the serial chain; "
         f"converged {int((kkt < 1e-9).sum())} of {args.cases}"
     )
+    timings.save(args, "chain_speed", {
+        "serial chain [ms]": chain_ms, "serial arms share [%]": 100 * arms_ms / chain_ms,
+        "serial [cases/s]": 1e3 / chain_ms, "batched chain [cases/s]": chain_rate,
+        "batched x serial": chain_rate * chain_ms / 1e3})
 
 
 if __name__ == "__main__":

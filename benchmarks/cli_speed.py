@@ -23,6 +23,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from twin.docs import timings
+
 ROOT = Path(__file__).resolve().parents[1]
 TWIN = [sys.executable, "-m", "twin.cli"]
 
@@ -57,6 +59,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--clamps", type=int, default=2048)
     parser.add_argument("--quick", action="store_true", help="one repeat, 256 clamps (for CI)")
+    timings.add_save_argument(parser)
     args = parser.parse_args()
     if args.quick:
         args.repeats, args.clamps = 1, 256
@@ -77,6 +80,9 @@ def main() -> None:
     for label, seconds in rows:
         print(f"{label:48s} {seconds:9.3f} {seconds / numpy:15.1f}")
     print(f"JSON of {args.clamps} clamps: {size / 2**20:.2f} MiB")
+    keys = ("python -c pass [s]", "import numpy [s]", "twin --help [s]", "twin solve paper [s]",
+            f"twin solve {args.clamps} clamps json [s]")
+    timings.save(args, "cli_speed", {k: seconds for k, (_, seconds) in zip(keys, rows)})
 
 
 if __name__ == "__main__":

@@ -30,6 +30,7 @@ import numpy as np
 
 import twin
 from twin.arm import FixtureArms
+from twin.docs import timings
 from twin.fmu import build_optimizer_fmu
 from twin.fmu.slave import Slave
 from twin.fmu.variables import WRENCH_NAMES
@@ -106,6 +107,7 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=2000, help="steps per round (default 2000)")
     parser.add_argument("--repeats", type=int, default=3, help="rounds, best kept (default 3)")
     parser.add_argument("--quick", action="store_true", help="200 steps, one round (CI)")
+    timings.add_save_argument(parser)
     args = parser.parse_args()
     n, reps = (200, 1) if args.quick else (args.steps, args.repeats)
 
@@ -154,6 +156,8 @@ def main() -> None:
           f"{best['doStep native FMI 2.0 + pressures'] * 1e6:.1f}"
           f" us against {best['direct API + FixtureArms.statics'] * 1e6:.0f} us for the API "
           f"with Pinocchio statics")
+    timings.save(args, "fmu_step", {f"{name} [us]": 1e6 * seconds for name, seconds in
+                                    best.items()})
 
 
 if __name__ == "__main__":

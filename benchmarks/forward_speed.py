@@ -21,6 +21,7 @@ from tqdm import tqdm
 
 import twin
 from twin.arm.compliance import actuator_torque_Nm
+from twin.docs import timings
 from twin.forward import forward_fixture, forward_options, solve_forward
 from twin.pipeline import run
 
@@ -42,6 +43,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=50)
     parser.add_argument("--quick", action="store_true", help="5 repeats (CI)")
+    timings.add_save_argument(parser)
     args = parser.parse_args()
     repeats = 5 if args.quick else args.repeats
     rows = []
@@ -74,6 +76,12 @@ def main() -> None:
         print(f"  optimizer (twin.solve, same run): {optimizer.min():.2f} / "
               f"{np.median(optimizer):.2f} ms; forward / optimizer = "
               f"{np.median(forward) / np.median(optimizer):.2f}")
+    figures = {}
+    for name, _, _, forward, _, stick, optimizer in rows:
+        figures[f"{name} forward [ms]"] = float(np.median(forward))
+        figures[f"{name} forward 4 bar [ms]"] = float(np.median(stick))
+        figures[f"{name} optimizer [ms]"] = float(np.median(optimizer))
+    timings.save(args, "forward_speed", figures)
 
 
 if __name__ == "__main__":

@@ -31,6 +31,7 @@ from solve_speed import median_time
 import twin
 from twin.arm import FixtureArms
 from twin.arm.capacity import capacity_rows, pressure_rows
+from twin.docs import timings
 from twin.objectives import disturbance_margin, min_pressure_step, solve_objective
 from twin.objectives.margin import worst_settled
 from twin.objectives.solve import CAPACITY_RESERVE, PEAK_RTOL
@@ -60,6 +61,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=30)
     parser.add_argument("--quick", action="store_true", help="a few repeats (seconds; CI)")
+    timings.add_save_argument(parser)
     args = parser.parse_args()
     repeat, slow = (3, 1) if args.quick else (args.repeat, 5)
     paper = twin.load_scenario(ROOT / "scenarios" / "paper-15t.toml")
@@ -115,6 +117,12 @@ def main() -> None:
     whole = all(results[rows[k][0]] < 2e-3 for k in (4, 5))
     print(f"driver solves under 2 ms: {'yes' if drivers else 'no'}; whole objective solves "
           f"under 2 ms: {'yes' if whole else 'no'}")
+    keys = ("min-pressure step [ms]", "cvxpy min-pressure [ms]", "limited driver [ms]",
+            "cvxpy limited [ms]", "min-pressure [ms]", "paper-limited [ms]")
+    figures = {key: 1e3 * results[rows[k][0]] for k, key in enumerate(keys)}
+    figures["worst direction [ms]"], figures["disturbance margin [ms]"] = (1e3 * worst_time,
+                                                                           1e3 * margin_time)
+    timings.save(args, "objective_speed", figures)
 
 
 if __name__ == "__main__":

@@ -22,6 +22,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 import twin
+from twin.docs import timings
 from twin.dynamics import roll
 from twin.dynamics.roll import prepare_roll
 
@@ -53,6 +54,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--turn", type=float, default=360.0, help="roll angle [deg]")
     parser.add_argument("--quick", action="store_true", help="a 30 deg turn (CI)")
+    timings.add_save_argument(parser)
     args = parser.parse_args()
     turn = 30.0 if args.quick else args.turn
     scenario = twin.load_scenario(SCENARIO)
@@ -71,6 +73,9 @@ def main() -> None:
     print(f"baseline: one optimizer solve {solve_ms:.3f} ms in the same run; the roll re-solves "
           f"{int(result.simulated_s * result.pneumatics.optimizer_rate_Hz) + 1} times")
     print(f"baseline: the closed loop's {calls}")
+    timings.save(args, "roll_speed", {
+        "simulated [s]": result.simulated_s, "wall [s]": result.wall_s,
+        "real time factor": factor, "optimizer solve [ms]": solve_ms})
 
 
 if __name__ == "__main__":

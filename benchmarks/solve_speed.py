@@ -31,6 +31,7 @@ from reference import reference_solve, socp_solve
 
 import twin
 from twin.contact import contact_model
+from twin.docs import timings
 from twin.frames import ring_frames
 from twin.problem import ForceProblem
 from twin.solvers import native
@@ -121,7 +122,16 @@ def paper_rows(args) -> dict[str, float]:
     socp = times[rows[-1][0]]
     for name, _, _ in rows:
         print(f"{name:58s} {1e3 * times[name]:10.3f} {times[name] / socp:8.2f}")
-    return {"paper cold [ms]": 1e3 * times[rows[0][0]]}
+    keys = ("newton cold [ms]", "newton cold with construction [ms]", "newton warm [ms]",
+            "core iterations [ms]")
+    found = {key: 1e3 * times[rows[k][0]] for k, key in enumerate(keys)}
+    found["paper cold [ms]"] = found["newton cold [ms]"]
+    found["sdp cvxpy [ms]"], found["socp clarabel [ms]"] = (1e3 * times[rows[-2][0]],
+                                                           1e3 * socp)
+    if not args.quick:
+        found["safe-flow [ms]"], found["paper-flow [ms]"] = (1e3 * times[rows[4][0]],
+                                                            1e3 * times[rows[5][0]])
+    return found
 
 
 def scaling_rows(args) -> dict[str, float]:
@@ -130,7 +140,7 @@ def scaling_rows(args) -> dict[str, float]:
           "(fresh problem, built off the clock)")
     print(f"{'N':>6s} {'iterations':>10s} {'1 iteration [ms]':>17s} {'cold [ms]':>10s} "
           f"{'cold / N [us]':>14s} {'KKT':>8s}")
-    cold_times = []
+    cold_times, steps = [], {}
     for count in sizes:
         repeat = max(7, min(args.repeat, 2000 // count))
         problem = ring_problem(count)
@@ -138,12 +148,16 @@ def scaling_rows(args) -> dict[str, float]:
         step = iteration_time(problem, result.start_x, result.iterations, repeat)
         cold = median_fresh(lambda c=count: ring_problem(c), twin.solve, repeat)
         cold_times.append(cold)
+        steps[count] = step
         print(f"{count:6d} {result.iterations:10d} {1e3 * step:17.3f} {1e3 * cold:10.3f} "
               f"{1e6 * cold / count:14.2f} {result.kkt_residual:8.1e}")
     exponent = np.polyfit(np.log(sizes), np.log(cold_times), 1)[0]
     print(f"growth exponent of the cold solve in N over {sizes[0]}..{sizes[-1]}: {exponent:.2f} "
           "(1 = linear)")
     found = {f"exponent {sizes[0]}..{sizes[-1]}": exponent}
+    for count, cold in zip(sizes, cold_times):
+        found[f"cold N={count} [ms]"] = 1e3 * cold
+        found[f"iteration N={count} [ms]"] = 1e3 * steps[count]
     if sizes[-1] == 2048:
         found["2048 cold [ms]"] = 1e3 * cold_times[-1]
     return found
@@ -153,6 +167,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="a few cases, seconds (CI)")
     parser.add_argument("--repeat", type=int, default=None, help="repeats per timing")
+    timings.add_save_argument(parser)
     args = parser.parse_args()
     if args.repeat is None:
         args.repeat = 10 if args.quick else 30
@@ -162,6 +177,7 @@ def main() -> None:
         if name in found:
             verdict = "met" if found[name] <= goal else "NOT met"
             print(f"  {name:22s} {found[name]:9.3f}  goal <= {goal:g}: {verdict}")
+    timings.save(args, "solve_speed", found)
 
 
 if __name__ == "__main__":

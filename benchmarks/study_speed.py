@@ -32,6 +32,7 @@ import numpy as np
 
 import twin
 from twin.arm import FixtureArms
+from twin.docs import timings
 from twin.pipeline import rolling_loads
 from twin.study import run_study, study_from_dict
 from twin.study.warmup import warm
@@ -92,6 +93,7 @@ def main() -> None:
     )
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--quick", action="store_true", help="200 cases, for CI (seconds)")
+    timings.add_save_argument(parser)
     args = parser.parse_args()
     if args.quick:
         args.cases = args.serial_cases = 200
@@ -159,6 +161,11 @@ def main() -> None:
         f"({batched.computed_cases / (b['optimizer'] + b.get('arms', 0.0)):.0f} cases/s; "
         "aim >= 1000 cases/s)"
     )
+    keys = ("serial", "batched", "processes", "dask")
+    figures = {f"{key} [cases/s]": rate for key, (_, _, _, rate, _, _) in zip(keys, rows)}
+    figures |= {f"{key} wall [s]": wall for key, (_, _, wall, _, _, _) in zip(keys, rows)}
+    figures["batched optimizer+arms [cases/s]"] = rows[1][4]
+    timings.save(args, "study_speed", figures)
 
 
 if __name__ == "__main__":

@@ -181,7 +181,7 @@ def test_ctrl_c_during_start_up_is_a_clean_exit(tmp_path):
         [str(tmp_path), *filter(None, [os.environ.get("PYTHONPATH")])])}
     process = subprocess.Popen([sys.executable, "-m", "twin.cli", "solve", str(PAPER)],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               env=env, preexec_fn=_default_sigint)
+                               env=env, preexec_fn=_default_sigint)  # noqa: PLW1509 (no threads)
     deadline = time.monotonic() + 60
     while not marker.exists() and process.poll() is None and time.monotonic() < deadline:
         time.sleep(0.01)

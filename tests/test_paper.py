@@ -62,8 +62,7 @@ def reproduction(tmp_path_factory):
     return reproduce(
         twin.load_scenario(PAPER),
         twin.load_scenario(EXPERIMENT),
-        out=out / "doc.md",
-        figures_dir=out / "figures",
+        out=out,
         progress=False,
         table_safe_flow=False,
     )
@@ -255,21 +254,10 @@ def test_document_links_figures_and_reports_the_checks(reproduction):
 @pytest.mark.slow
 def test_reproduce_cli_on_another_layout(tmp_path, capsys):
     """`twin reproduce` on the 2 t layout (not the paper's) skips the paper checks, exits 0."""
-    out = tmp_path / "doc.md"
-    code = main(
-        [
-            "reproduce",
-            str(EXPERIMENT),
-            "--no-experiment",
-            "--no-progress",
-            "--out",
-            str(out),
-            "--figures-dir",
-            str(tmp_path / "figures"),
-        ]
-    )
+    code = main(["reproduce", str(EXPERIMENT), "--no-experiment", "--no-progress", "--out",
+                 str(tmp_path)])
     assert code == 0
-    text = out.read_text()
+    text = (tmp_path / "paper-reproduction.md").read_text()
     assert "Checks of the paper's printed numbers" not in text and "(paper)" not in text
     assert "phi* =" in capsys.readouterr().out
     assert len(list((tmp_path / "figures").glob("paper_*.png"))) == 5
@@ -308,7 +296,7 @@ def test_document_states_every_section_with_its_numbers(quick, experiment):
         "## What is reproduced and what is not",
         "## Table 1 analogue: the starts",
         "## Table 2 analogue: where the flows end",
-        "## Iterations and wall times",
+        "## Iterations",
         "## Figures 8 to 11 analogues",
         "## How far the flow as written gets",
         "## Checks of the paper's printed numbers",

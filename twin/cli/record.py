@@ -1,8 +1,8 @@
-"""``twin record``: regenerate the committed Rerun recordings, or render their screenshots.
+"""``twin record``: the Rerun recordings of the shipped scenarios, or their screenshots.
 
-``twin record`` writes ``recordings/*.rrd`` from the shipped scenarios;
-``twin record --screenshots docs/figures/`` renders each of them (as they are in ``--out``) in
-the real viewer, headless, to ``docs/figures/rec_<name>.png``.
+``twin record`` writes them to ``out/recordings/`` (``--out recordings`` refreshes the committed
+ones, as ``twin docs --recordings`` does); ``twin record --screenshots DIR`` renders each of
+them (as they are in ``--out``) in the real viewer, headless, to ``DIR/rec_<name>.png``.
 """
 
 from __future__ import annotations
@@ -16,19 +16,20 @@ def add_parser(subparsers) -> None:
     from ..record.shipped import SHIPPED
 
     p = subparsers.add_parser(
-        "record", help="regenerate the Rerun recordings of the shipped scenarios (recordings/*.rrd)"
+        "record", help="the Rerun recordings of the shipped scenarios (the committed "
+        "recordings/*.rrd with --out recordings)"
     )
     p.add_argument(
         "--out",
-        default="recordings",
+        default="out/recordings",
         metavar="DIR",
-        help="folder of the .rrd files (default: recordings)",
+        help="folder of the .rrd files; `--out recordings` rewrites the committed ones",
     )
     p.add_argument(
         "--scenarios",
         default="scenarios",
         metavar="DIR",
-        help="folder of the shipped scenario files (default: scenarios)",
+        help="folder of the shipped scenario files",
     )
     p.add_argument(
         "--only",
@@ -64,8 +65,7 @@ def _render(args, items) -> int:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from tqdm import tqdm
-
+    from ..progress import bar
     from ..record.shipped import SHIPPED, regenerate
 
     items = [s for s in SHIPPED if not args.only or s.file in args.only]
@@ -76,15 +76,16 @@ def run(args: argparse.Namespace) -> int:
         print(f"twin: bad input: --scenarios: no folder {scenarios} (run from the project root)")
         return EXIT_BAD_INPUT
     converged = True
-    with tqdm(items, unit="recording", desc="twin record") as bar:
-        for item in bar:
-            bar.set_postfix_str(item.file)
+    with bar(total=len(items), unit="recording", desc="twin record") as progress:
+        for item in items:
+            progress.set_postfix_str(item.file)
             path, outcomes = regenerate(item, scenarios, Path(args.out))
             solved = [o.result for o in outcomes if o.feasible]
             converged &= all(r.converged for r in solved)
-            bar.write(
+            progress.write(
                 f"{path}: {path.stat().st_size / 2**20:.2f} MiB, {len(outcomes)} load case(s), "
                 f"{len(outcomes) - len(solved)} infeasible, "
                 f"{sum(r.iterations for r in solved)} solver iterations"
             )
+            progress.update(1)
     return EXIT_OK if converged else EXIT_NOT_CONVERGED

@@ -10,11 +10,12 @@ from . import EXIT_NOT_CONVERGED, EXIT_OK
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "reproduce",
-        help="rerun the paper's study, check its numbers, write docs/paper-reproduction.md",
+        help="rerun the paper's study, check its numbers, write paper-reproduction.md",
         description=(
             "Runs the four initial-value algorithms of Section 4 (and the cone start), then "
             "paper-flow, safe-flow and newton from each; checks the paper's Tables 1 to 3; "
-            "writes the Markdown document and the PNG figures."
+            "writes the Markdown document and the PNG figures (to out/reproduce unless told "
+            "--out docs/)."
         ),
     )
     p.add_argument(
@@ -29,13 +30,16 @@ def add_parser(subparsers) -> None:
         help="Section 5 scenario (default: scenarios/experiment-2t.toml)",
     )
     p.add_argument("--no-experiment", action="store_true", help="skip the 2 t experiment")
-    p.add_argument("--out", default="docs/paper-reproduction.md", help="Markdown file to write")
-    p.add_argument("--figures-dir", default="docs/figures", help="directory of the PNG figures")
+    p.add_argument("--out", default="out/reproduce", metavar="DIR",
+                   help="folder of paper-reproduction.md and figures/*.png; `--out docs/` "
+                   "rewrites the committed ones (as `twin docs` does)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
     from .. import load_scenario
     from ..paper.reproduce import reproduce
 
@@ -48,7 +52,6 @@ def run(args: argparse.Namespace) -> int:
         scenario,
         experiment,
         out=args.out,
-        figures_dir=args.figures_dir,
         progress=not args.no_progress,
         command=command,
     )
@@ -68,6 +71,7 @@ def run(args: argparse.Namespace) -> int:
             f"{result.experiment.optimum.problem.mu:g}: "
             + ", ".join(f"{label} {100 * c.factor:.1f} %" for label, c in h.items())
         )
-    print(f"wrote {result.document} and {len(result.figures)} figures in {args.figures_dir}")
+    print(f"wrote {result.document} and {len(result.figures)} figures in "
+          f"{Path(args.out) / 'figures'}")
     converged = all(r.result.converged for (s, m), r in example.runs.items() if m != "paper-flow")
     return EXIT_OK if converged else EXIT_NOT_CONVERGED

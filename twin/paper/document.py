@@ -241,8 +241,29 @@ def experiment(comparison: ExperimentComparison, figure: str | None) -> dict:
     }
 
 
-def render(result, figure_links: dict[str, str], experiment_link: str | None, command: str) -> str:
-    """The whole document as Markdown (``result``: a :class:`~.reproduce.Reproduction`)."""
+def timing_context(timings) -> dict | None:
+    """The flows' times as the benchmarks measured them (``benchmarks/figures.json``, a
+    :class:`twin.docs.timings.Timings`): ranges over the saved runs with the machine, never one
+    run's own time; None when no run is saved."""
+    from ..docs.timings import MissingFigure
+
+    if timings is None:
+        return None
+    try:
+        safe = timings.span("solve_speed", "safe-flow [ms]")
+        newton = timings.span("solve_speed", "newton cold [ms]")
+        paper = timings.span("solve_speed", "paper-flow [ms]")
+    except MissingFigure:
+        return None
+    return {"safe_flow": safe.text(".0f", "ms"), "newton": newton.text(".2f", "ms"),
+            "paper_flow": paper.text(".0f", "ms"),
+            "runs": f"{safe.runs} run" + ("" if safe.runs == 1 else "s"), "machine": safe.machine}
+
+
+def render(result, figure_links: dict[str, str], experiment_link: str | None, command: str,
+           timings=None) -> str:
+    """The whole document as Markdown (``result``: a :class:`~.reproduce.Reproduction`;
+    ``timings``: the benchmarks' saved figures, quoted as ranges, or None for no times)."""
     example = result.example
     problem = example.problem
     found = {"example": findings.example_findings(example), "checks": None, "experiment": None}
@@ -262,6 +283,7 @@ def render(result, figure_links: dict[str, str], experiment_link: str | None, co
         "checks": None,
         "experiment": None,
         "findings": found,
+        "timings": timing_context(timings),
     }
     if result.checks:
         found["checks"] = findings.checks_findings(result.checks, example, result.phi_star_half_mu)

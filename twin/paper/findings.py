@@ -77,9 +77,7 @@ def example_findings(example: StartComparison) -> dict:
             "paper_tol_iterations": [r.paper_tol_iteration for r in safe],
             "gaps_at_paper_tol": [r.gap_at_paper_tol for r in safe],
             "optimum_iterations": [r.optimum_iteration for r in safe],
-            "times_ms": [1e3 * r.result.wall_time_s for r in safe],
             "newton_iterations": [r.iterations for r in newton],
-            "newton_times_ms": [1e3 * r.wall_time_s for r in newton],
             "paper_iterations": FLOW_ITERATIONS_ABOUT,
             "paper_times_s": list(FLOW_TIME_S.values()),
         }

@@ -83,28 +83,37 @@ def _figures(result: Reproduction, figures_dir: Path, doc_dir: Path) -> tuple[di
     return links, experiment_link
 
 
+DOCUMENT = "paper-reproduction.md"
+"""The document's file name in its folder (``docs/`` for the committed one)."""
+DEFAULT_OUT = Path("out") / "reproduce"
+"""``twin reproduce`` writes here unless told ``--out docs/`` (so the checkout stays clean)."""
+
+
 def reproduce(
     scenario,
     experiment=None,
-    out: str | Path | None = "docs/paper-reproduction.md",
-    figures_dir: str | Path = "docs/figures",
+    out: str | Path | None = DEFAULT_OUT,
     progress: bool = True,
     command: str = "twin reproduce",
     table_safe_flow: bool = True,
     starts=STARTS,
+    timings="benchmarks",
 ) -> Reproduction:
     """Run everything and write the document and figures.
 
     Args:
         scenario: The Section 4 scenario (paper-15t); the paper checks run only on its layout.
         experiment: The Section 5 scenario (experiment-2t), or None to skip it.
-        out: Markdown file to write, or None to write nothing.
-        figures_dir: Directory for the PNG figures.
+        out: Folder to write ``paper-reproduction.md`` and ``figures/*.png`` into (``docs``
+            for the committed ones), or None to write nothing.
         progress: Show a progress bar (tqdm, on stderr).
         command: The command line named in the document.
         table_safe_flow: Also run safe-flow from the paper's Table 1 vectors (about 1 s each).
         starts: The initial-value algorithms to compare (default: the paper's four and
             ``cone``); fewer make a quick run.
+        timings: The benchmarks' saved figures the document quotes for the flows' times
+            (a :class:`twin.docs.timings.Timings`; ``"benchmarks"`` reads
+            ``benchmarks/figures.json``; None quotes no time).
     """
     example = compare_starts(
         scenario, starts=starts, progress=progress, table_safe_flow=table_safe_flow
@@ -116,7 +125,18 @@ def reproduce(
     result = Reproduction(example, checks, half, comparison)
     if out is None:
         return result
-    out = Path(out)
-    links, experiment_link = _figures(result, Path(figures_dir), out.parent)
-    result.document = atomic_write_text(out, render(result, links, experiment_link, command))
+    text = document_text(result, Path(out) / "figures", Path(out), command, timings)
+    result.document = atomic_write_text(Path(out) / DOCUMENT, text)
     return result
+
+
+def document_text(result: Reproduction, figures_dir: Path, doc_dir: Path,
+                  command: str = "twin reproduce", timings="benchmarks") -> str:
+    """Write the figures into ``figures_dir`` and return the document's text, its links
+    relative to ``doc_dir`` (the document's folder)."""
+    if timings == "benchmarks":
+        from ..docs.timings import Timings
+
+        timings = Timings()
+    links, experiment_link = _figures(result, Path(figures_dir), Path(doc_dir))
+    return render(result, links, experiment_link, command, timings)
