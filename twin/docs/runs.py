@@ -90,16 +90,21 @@ class Runs:
 
         return solve(self.scenario(name), **options)
 
+    STUDY_FIGURES = {"common-pressure": "forward_common_pressure.png",
+                     "forward-map": "forward_map.png", "fastest-roll": "dynamics_fastest_roll.png"}
+    """The figure each study writes into docs/figures (default ``study_<name>.png``)."""
+
     @cached
     def study(self, name: str):
         """``studies/<name>.toml`` run afresh: (the run, its summary); its figure is written to
-        ``docs/figures/study_<name>.png``."""
+        ``docs/figures/`` under the name the docs use (:data:`STUDY_FIGURES`)."""
         from ..study import load_study, run_study
         from ..study.report import finish
 
         study = load_study(self.root / "studies" / f"{name}.toml")
         result = run_study(study, self.work / "studies" / name, restart=True)
-        summary = finish(result, self.figure(f"study_{name}.png"))
+        figure = self.STUDY_FIGURES.get(name, f"study_{name}.png")
+        summary = finish(result, self.figure(figure))
         return result, summary
 
     @cached
