@@ -75,7 +75,7 @@ def test_the_files_verify_have_their_own_identity_and_log_only_what_changes(slip
         assert layout["timeline"] == "time"
         assert set(layout["panels"].values()) == {"collapsed"}
         classes = [v["class"] for v in layout["views"]]
-        assert classes.count("3D") == 2 and classes.count("TimeSeries") == 4
+        assert classes.count("3D") == 2 and classes.count("TimeSeries") == 5
         assert {v["origin"] for v in layout["views"] if v["class"] == "TimeSeries"} == {
             f"signals/{k}" for k in ("normal_force", "pressure", "slip_margin", "slip")}
 

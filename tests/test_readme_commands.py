@@ -28,7 +28,7 @@ LONG = {"twin study studies/fastest-roll.toml": "results/fastest-roll"}
 
 
 def bash_blocks(text: str) -> list[str]:
-    return re.findall(r"```bash\n(.*?)```", text, flags=re.S)
+    return re.findall(r"```bash\n(.*?)```", text, flags=re.DOTALL)
 
 
 def runnable(block: str) -> tuple[str, list[str]]:

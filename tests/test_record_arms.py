@@ -156,7 +156,7 @@ def test_a_rolling_sequence_moves_the_arms(experiment, tmp_path):
     data = read_rrd(path)
     clamp = arms.names[0]
     rows = data[f"fixture/{clamp}/arm/felt"]["placement"]
-    assert [t["angle_mdeg"] for t, _ in rows] == list(np.rint(ANGLES * 1000).astype(int))
+    assert [t["angle_deg"] for t, _ in rows] == list(np.rint(ANGLES).astype(int))
     logged = np.array([v.reshape(4, 4) for _, v in rows])
     expected = np.array([_reference(arms, o.statics)[clamp]["felt"] for o in outcomes])
     np.testing.assert_allclose(logged, expected, rtol=0, atol=1e-9)
@@ -165,5 +165,5 @@ def test_a_rolling_sequence_moves_the_arms(experiment, tmp_path):
     assert times == {}  # fixed to the ring
     for i, name in enumerate(arms.names):
         entity = next(e for e in data if e.startswith("signals/pressure/") and e.endswith(name))
-        _, p = series(data, entity, "angle_mdeg")
+        _, p = series(data, entity, "angle_deg")
         np.testing.assert_allclose(p, [o.statics.pressure_Pa[i] for o in outcomes], atol=1e-9)

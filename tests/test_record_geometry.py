@@ -86,14 +86,39 @@ def test_entity_names_are_unique_single_path_parts(names):
 
 
 @given(st.lists(st.floats(0.0, 1.0), min_size=2, max_size=30))
-def test_cone_use_colours_run_from_green_to_red(uses):
-    """0 is green, 1 (on the cone) red; more cone use never makes a colour less red than green
-    (red minus green never falls)."""
+def test_cone_use_colours_run_from_green_to_orange(uses):
+    """0 is green, 1 (on the cone) orange; more cone use never makes a colour less red than
+    green (red minus green never falls); no cone use is ever the over-supply red."""
     uses = np.sort(np.asarray(uses))
     rgb = colors.cone_use_rgb(uses).astype(int)
     assert np.all(np.diff(rgb[:, 0] - rgb[:, 1]) >= -1)  # rounding
     np.testing.assert_array_equal(colors.cone_use_rgb([0.0, 1.0, 2.0, np.inf]),
-                                  [(40, 175, 80), (220, 45, 45), (220, 45, 45), (220, 45, 45)])
+                                  [(40, 175, 80), (250, 120, 20), (250, 120, 20), (250, 120, 20)])
+    assert not np.any(np.all(rgb == colors.OVER_SUPPLY_RGB, axis=1))
+
+
+def _distance(a, b) -> float:
+    return float(np.linalg.norm(np.asarray(a, dtype=float) - np.asarray(b, dtype=float)))
+
+
+def test_each_colour_has_one_meaning():
+    """The meaning colours stay apart (at least 60 RGB units between any two of them, and
+    between each and every colour of the cone-use and pressure ramps they are not part of):
+    red is only over the supply, magenta only a slipping pad, and so on."""
+    ramp = np.linspace(0.0, 1.0, 101)
+    cone = colors.cone_use_rgb(ramp)
+    pressure = colors.pressure_rgb(ramp * 1e5, 1e5)
+    singles = {"over supply": colors.OVER_SUPPLY_RGB, "slip": colors.SLIP_RGB,
+               "optimizer": colors.OPTIMIZER_RGB, "load": colors.LOAD_RGB,
+               "displaced": colors.DISPLACED_RGB, "lost": colors.LOST_RGB}
+    names = list(singles)
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            assert _distance(singles[a], singles[b]) > 60, (a, b)
+        for ramp_name, rows in (("cone use", cone), ("pressure", pressure)):
+            assert min(_distance(singles[a], c) for c in rows) > 60, (a, ramp_name)
+    assert min(_distance(c, p) for c in cone for p in pressure) > 60
+    assert len(colors.MEANINGS) == len({colour for colour, _ in colors.MEANINGS})
 
 
 @given(st.lists(st.floats(0.0, 3e6), min_size=1, max_size=30), st.floats(1e5, 1e6))

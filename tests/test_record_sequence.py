@@ -53,12 +53,12 @@ def test_rolling_turns_gravity_about_the_part_axis(experiment):
 
 
 def test_forces_are_logged_per_load_case_on_the_angle_timeline(rolled):
-    """force_N per clamp at tick round(1000 theta) equals each result's forces to 1e-9 N."""
+    """force_N per clamp at tick theta [deg] equals each result's forces to 1e-9 N."""
     results, _, data = rolled
     names = results[0].problem.names
     for i, name in enumerate(names):
         rows = data[f"fixture/{name}/force"]["force_N"]
-        assert [t["angle_mdeg"] for t, _ in rows] == list(np.rint(ANGLES * 1000).astype(int))
+        assert [t["angle_deg"] for t, _ in rows] == list(np.rint(ANGLES).astype(int))
         for k, (_, value) in enumerate(rows):
             np.testing.assert_allclose(value, results[k].forces_N[i], rtol=0, atol=1e-9)
 
@@ -67,17 +67,17 @@ def test_each_sequence_series_has_one_value_per_solved_case(rolled):
     """Normal forces, objective and iterations: a row per solved case; the exact angle per case."""
     results, _, data = rolled
     solved = list(range(len(ANGLES)))
-    ticks = np.rint(ANGLES[solved] * 1000).astype(int)
+    ticks = np.rint(ANGLES[solved]).astype(int)
     for i, name in enumerate(results[0].problem.names):
         group = "upper" if results[0].problem.frames.positions[i, 2] > 0 else "lower"
-        t, v = series(data, f"signals/normal_force/{group}/{name}", "angle_mdeg")
+        t, v = series(data, f"signals/normal_force/{group}/{name}", "angle_deg")
         np.testing.assert_array_equal(t, ticks)
         np.testing.assert_allclose(
             v, [results[k].normal_forces_N[i] for k in solved], rtol=0, atol=1e-9
         )
-    t, phi = series(data, "signals/objective", "angle_mdeg")
+    t, phi = series(data, "signals/objective", "angle_deg")
     np.testing.assert_allclose(phi, [results[k].objective for k in solved], rtol=0, atol=1e-12)
-    _, iterations = series(data, "signals/iterations", "angle_mdeg")
+    _, iterations = series(data, "signals/iterations", "angle_deg")
     np.testing.assert_array_equal(iterations, [results[k].iterations for k in solved])
 
 
@@ -95,7 +95,7 @@ def test_the_fixture_rolls_in_the_world_and_gravity_stays_down(experiment, tmp_p
     outcomes = _rolled(experiment, ANGLES)
     data = read_rrd(record_sequence(tmp_path / "r.rrd", "angle", ANGLES, outcomes, roll_deg=ANGLES))
     rows = data["fixture"]["Transform3D:mat3x3"]
-    assert [t["angle_mdeg"] for t, _ in rows] == list(np.rint(ANGLES * 1000).astype(int))
+    assert [t["angle_deg"] for t, _ in rows] == list(np.rint(ANGLES).astype(int))
     for (_, R), g in zip(rows, roll_gravity(experiment.load.gravity_mps2, ANGLES)):
         down = mat3x3(R[0]).astype(float) @ g / np.linalg.norm(g)
         np.testing.assert_allclose(down, [0.0, 0.0, -1.0], atol=1e-6)
@@ -114,7 +114,7 @@ def test_infeasible_cases_get_an_error_entry_and_no_arrows(top_rolled):
     results, solved, path, data = top_rolled
     levels = data["log"]["TextLog:level"]
     texts = data["log"]["TextLog:text"]
-    assert [t["angle_mdeg"] for t, _ in levels] == list(np.rint(TOP_ANGLES * 1000).astype(int))
+    assert [t["angle_deg"] for t, _ in levels] == list(np.rint(TOP_ANGLES).astype(int))
     for k, ((_, level), (_, text)) in enumerate(zip(levels, texts)):
         assert level == (["INFO"] if solved[k] else ["ERROR"])
         assert text[0].startswith(f"angle = {TOP_ANGLES[k]:g} deg")
@@ -124,8 +124,8 @@ def test_infeasible_cases_get_an_error_entry_and_no_arrows(top_rolled):
         assert value.size == (3 if solved[k] else 0)
     entity = next(e for e in data if e.startswith("signals/normal_force/") and
                   e.endswith("clamp_2"))
-    ticks, _ = series(data, entity, "angle_mdeg")
-    np.testing.assert_array_equal(ticks, np.rint(TOP_ANGLES[solved] * 1000))
+    ticks, _ = series(data, entity, "angle_deg")
+    np.testing.assert_array_equal(ticks, np.rint(TOP_ANGLES[solved]))
     assert verify(path)[0] == 0
 
 
@@ -133,7 +133,7 @@ def test_the_sequence_blueprint_follows_the_angle_timeline(rolled):
     """The blueprint is present, on the angle timeline, with the 3D, force and solver views."""
     _, path, _ = rolled
     bp = read_blueprint(path)
-    assert bp["present"] and bp["timeline"] == "angle_mdeg"
+    assert bp["present"] and bp["timeline"] == "angle_deg"
     origins = {v["origin"] for v in bp["views"]}
     assert {"/", "signals/normal_force", "signals/iterations", "charts/normal_force"} <= origins
 

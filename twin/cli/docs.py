@@ -63,14 +63,14 @@ def run(args: argparse.Namespace) -> int:
             print(f"{len(found)} differences from a fresh run" if found else
                   "the docs quote today's runs")
             return EXIT_NOT_CONVERGED if found else EXIT_OK
+        if args.recordings:  # first, so the docs quote the files just written
+            from ..docs.recordings import refresh
+
+            for path in refresh(root, Path(args.out) if args.out else root):
+                print(f"wrote {path}")
         done = generate(root, args.out, args.only, progress=not quiet())
     except GeneratorError as exc:
         raise ScenarioError("docs", str(exc)) from None
     for path in done.written:
         print(f"wrote {path}")
-    if args.recordings:
-        from ..docs.recordings import refresh
-
-        for path in refresh(root, Path(args.out) if args.out else root):
-            print(f"wrote {path}")
     return EXIT_OK

@@ -16,6 +16,10 @@ from pathlib import Path
 from ..progress import bar
 from .timings import Timings
 
+STUDY_FIGURES = {"common-pressure": "forward_common_pressure.png",
+                 "forward-map": "forward_map.png", "fastest-roll": "dynamics_fastest_roll.png"}
+"""The figure each study writes into docs/figures (default ``study_<name>.png``)."""
+
 
 def cached(method):
     """Cache a method's result per instance and arguments (keyword arguments sorted)."""
@@ -90,9 +94,6 @@ class Runs:
 
         return solve(self.scenario(name), **options)
 
-    STUDY_FIGURES = {"common-pressure": "forward_common_pressure.png",
-                     "forward-map": "forward_map.png", "fastest-roll": "dynamics_fastest_roll.png"}
-    """The figure each study writes into docs/figures (default ``study_<name>.png``)."""
 
     @cached
     def study(self, name: str):
@@ -103,9 +104,26 @@ class Runs:
 
         study = load_study(self.root / "studies" / f"{name}.toml")
         result = run_study(study, self.work / "studies" / name, restart=True)
-        figure = self.STUDY_FIGURES.get(name, f"study_{name}.png")
+        figure = STUDY_FIGURES.get(name, f"study_{name}.png")
         summary = finish(result, self.figure(figure))
         return result, summary
+
+    @cached
+    def hold_from_solve(self, name: str):
+        """``twin hold scenarios/<name>.toml --from-solve``: the forward twin at the optimizer's
+        pressures, compared with its targets."""
+        from ..forward import hold
+
+        o = self.outcome(name)
+        return hold(o.scenario, o.statics.pressure_Pa, chambers=o.statics.chamber, arms=o.arms,
+                    targets_N=o.result.forces_N)
+
+    @cached
+    def shipped(self, item):
+        """The outcomes a shipped recording (:class:`twin.record.shipped.Shipped`) records."""
+        from ..record.shipped import outcomes
+
+        return outcomes(item, self.root / "scenarios")
 
     @cached
     def reproduction(self):

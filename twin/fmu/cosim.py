@@ -226,5 +226,6 @@ def record_cosim(result: CosimResult, scenario: Scenario, rrd_path: str | Path,
             scenario, forces, wrench_N=w, gravity_mps2=gravity - accel, method="fmu",
             iterations=int(cols["iterations"][k]), arms=arms,
             message=f"clamp forces from the optimizer FMU at t = {t:.3f} s"))
-    record_sequence(rrd_path, "time", result.time_s[rows], outcomes)
+    record_sequence(rrd_path, "time", result.time_s[rows], outcomes,
+                    roll_deg=np.degrees(cols["roll_angle"][rows]) if "roll_angle" in cols else None)
     return True

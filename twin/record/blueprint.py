@@ -1,18 +1,19 @@
 """The layout a recording opens with, its own identity, and cameras that frame the fixture.
 
-Left: two 3D views of the world (:mod:`twin.record.world`, Z up): a perspective view (the part
-and the arms) and an end-on view along -X0 (the part's outline in the clamps' plane, the
-arms around it, the forces in their cones: the paper's Figure 7); below them the bar charts
-of the pressures (with the supply) and of the normal forces. Right: the time series (a solve:
-the objective and the normal forces of the upper and lower clamps per iteration, the paper's
-Figures 8 to 11; a sequence: objective and solver iterations, the normal forces and the
-pressures of all clamps per load case) over tabs with the clamp table, the text log and the
-scenario. An infeasible load: the 3D views above the log that says why. A forward check
-(:func:`hold_blueprint`): bar charts only (set pressures, cone use in the stick/slip colour,
-normal and tangential forces, actual beside target). A roll (:func:`roll_blueprint`): the
-target and delivered normal forces, chamber pressures, least slip margin and slip over time.
-The blueprint and selection panels start collapsed (the selection panel holds a clicked clamp's
-numbers), the time panel compact; every plot shows its whole timeline.
+Few, large views at 1600 x 900 (as Rerun's robotics examples have them). Left, two thirds of
+the width: the **verdict** (``verdict``, :mod:`twin.record.verdict`) over the large end-on 3D
+view along -X0 (the part's outline in the clamps' plane, the arms around it, the forces in
+their cones, the clamps' labels: the paper's Figure 7). The verdict is data, not a view title:
+the viewer keeps the first blueprint it saw per application id, so a title could show another
+file's verdict, a logged text never does. Right: the perspective 3D view (the part and the
+arms; no labels, so none overlap), then the bar charts in tabs (pressure per clamp with the
+supply, normal force, and a forward check's cone use and tangential forces), then the plots in
+tabs (a solve: the objective and the normal forces of the upper and lower clamps per iteration,
+the paper's Figures 8 to 11; a sequence: normal forces, pressures, objective and solver
+iterations; a roll: delivered and target normal forces, chamber pressures, the least slip
+margin, the slip) with the clamp table, the text log and the scenario. Plots show their legends
+(the clamps by name) and their whole timeline. The blueprint and selection panels start
+collapsed (the selection panel holds a clicked clamp's numbers), the time panel compact.
 
 Rerun keeps one blueprint per application id, so every kind of recording has its own
 (:func:`application_id`, e.g. ``twin_paper-15t_solve-newton``): files opened side by side
@@ -79,28 +80,18 @@ class Frame:
 
 
 def views_3d(frame: Frame, names: list[str], scale: str = "", note: str = "",
-             load_label: bool = True) -> list[rrb.Spatial3DView]:
-    """The perspective and the end-on view of the world.
+             headline: str = "") -> list[rrb.Spatial3DView]:
+    """The end-on view (the main one) and the perspective view.
 
     ``names``: the clamps' entity names; ``scale``: the arrows' scale, ``note`` more words
-    (``"part displaced x20"``), for the titles; ``load_label=False`` leaves the load's label
-    out of the perspective view (where it can cover a clamp's label; the end-on view has it).
+    (``"part displaced x20"``), for the titles. The perspective view shows no labels (the
+    end-on view has them, placed radially where none overlaps). Start forces are hidden in
+    both (tick them visible in the blueprint panel); the iterate of a solve moves in both.
     """
     scale = (f", arrows {scale}" if scale else "") + (f", {note}" if note else "")
     start = [f"/{paths.clamp(n)}/start_force" for n in names]
-    iterate = [f"/{paths.clamp(n)}/iterate_force" for n in names]
     hidden = {e: rrb.EntityBehavior(visible=False) for e in start}
-    if not load_label:
-        hidden[f"/{paths.LOAD}"] = rr.Arrows3D.from_fields(show_labels=False).visualizer()
     return [
-        rrb.Spatial3DView(
-            origin="/",
-            contents=[f"+ /{paths.FIXTURE}/**", f"+ /{paths.WORLD}/**", f"- /{paths.SECTION}"],
-            name=f"Fixture, perspective (Z up) [m]{scale}",
-            eye_controls=frame.perspective(),
-            line_grid=frame.grid(),
-            overrides=hidden,
-        ),
         rrb.Spatial3DView(
             origin="/",
             contents=[
@@ -108,11 +99,21 @@ def views_3d(frame: Frame, names: list[str], scale: str = "", note: str = "",
                 f"+ /{paths.WORLD}/**",
                 f"- /{paths.PART}/**",
                 f"- /{paths.DISPLACED}/outline",
-                *(f"- {e}" for e in start + iterate),
+                *(f"- {e}" for e in start),
             ],
             name=f"End-on, looking along -X0 [m]{scale}",
             eye_controls=frame.end_on(),
             line_grid=rrb.LineGrid3D(visible=False),
+        ),
+        rrb.Spatial3DView(
+            origin="/",
+            contents=[f"+ /{paths.FIXTURE}/**", f"+ /{paths.WORLD}/**", f"- /{paths.SECTION}",
+                      *(f"- /{paths.label(n)}" for n in names), f"- /{paths.LEGEND}"],
+            name=f"Perspective (Z up) [m]{scale}",
+            eye_controls=frame.perspective(),
+            line_grid=frame.grid(),
+            overrides={**hidden, f"/{paths.LOAD}":
+                       rr.Arrows3D.from_fields(show_labels=False).visualizer()},
         ),
     ]
 
@@ -123,12 +124,12 @@ def bar_chart(kind: str, name: str) -> rrb.BarChartView:
                             plot_legend=rrb.PlotLegend(visible=False))
 
 
-PRESSURE_CHART = "Pressure per clamp [bar] (grey: up to the supply)"
+PRESSURE_CHART = "Pressure per clamp [bar] (x: clamp number; grey: up to the supply)"
 
 
 def bar_charts(force_unit: str, with_pressure: bool) -> list[rrb.BarChartView]:
-    charts = [bar_chart("normal_force",
-                        f"Normal force per clamp [{force_unit}] (x: clamp, colour: cone use)")]
+    charts = [bar_chart("normal_force", f"Normal force per clamp [{force_unit}] (x: clamp "
+                                        "number, colour: cone use)")]
     if with_pressure:
         charts.insert(0, bar_chart("pressure", PRESSURE_CHART))
     return charts
@@ -148,10 +149,11 @@ def _whole_timeline() -> rrb.TimeAxis:
     return rrb.TimeAxis(link="Independent", view_range=every)
 
 
-def _plot(origin: str, name: str, legend: bool = True) -> rrb.TimeSeriesView:
+def _plot(origin: str, name: str, legend: bool = True, contents=None) -> rrb.TimeSeriesView:
     return rrb.TimeSeriesView(
         origin=origin, name=name, axis_x=_whole_timeline(),
-        plot_legend=rrb.PlotLegend(visible=legend),
+        contents=contents if contents is not None else "$origin/**",
+        plot_legend=rrb.PlotLegend(rrb.components.Corner2D.RightTop, visible=legend),
     )
 
 
@@ -159,24 +161,35 @@ def _all_clamps(kind: str, title: str) -> rrb.TimeSeriesView:
     return _plot(f"{paths.SIGNALS}/{kind}", title)
 
 
-def _tabs(table: bool = True) -> rrb.Tabs:
-    return rrb.Tabs(
+def _documents(table: bool = True) -> list:
+    return [
         *([rrb.TextDocumentView(origin=paths.CLAMPS, name="Clamps")] if table else []),
         rrb.TextLogView(origin=paths.LOG, name="Log"),
         rrb.TextDocumentView(origin=paths.INFO, name="Scenario"),
-    )
+    ]
 
 
-def _layout(frame: Frame, names, scale: str, right: list, bars: list, timeline: str,
-            note: str = "", right_shares=None, load_label: bool = True) -> rrb.Blueprint:
-    left = rrb.Vertical(
-        rrb.Horizontal(*views_3d(frame, names, scale, note, load_label), column_shares=[1, 1]),
-        rrb.Horizontal(*bars),
-        row_shares=[5, 2],
-    )
+VERDICT_SHARES = [3, 10]
+"""Heights of the verdict and the main 3D view in the left column."""
+
+
+def verdict_view() -> rrb.TextDocumentView:
+    return rrb.TextDocumentView(origin=paths.VERDICT, name="Verdict")
+
+
+def _layout(frame: Frame, names, scale: str, plots: list, bars: list, timeline: str,
+            headline: str, note: str = "", table: bool = True) -> rrb.Blueprint:
+    end_on, perspective = views_3d(frame, names, scale, note, headline)
+    left = rrb.Vertical(verdict_view(), end_on, row_shares=VERDICT_SHARES)
+    right = [perspective]
+    shares = [4]
+    if bars:
+        right.append(rrb.Tabs(*bars, active_tab=0))
+        shares.append(3)
+    right.append(rrb.Tabs(*plots, *_documents(table), active_tab=0))
+    shares.append(3)
     return rrb.Blueprint(
-        rrb.Horizontal(left, rrb.Vertical(*right, row_shares=right_shares),
-                       column_shares=[5, 2]),
+        rrb.Horizontal(left, rrb.Vertical(*right, row_shares=shares), column_shares=[3, 2]),
         rrb.BlueprintPanel(state="collapsed"),
         rrb.SelectionPanel(state="collapsed"),
         rrb.TimePanel(timeline=timeline, state="collapsed"),
@@ -190,87 +203,83 @@ def run_blueprint(
     frame: Frame | None = None,
     names: list[str] = (),
     scale: str = "",
+    headline: str = "",
 ) -> rrb.Blueprint:
     """Layout for a solve (``timeline="iteration"``) or a sequence of load cases.
 
     ``frame`` places the cameras (default: a 1.5 m fixture at X0 = 0); ``names`` are the clamps'
     entity names (their start and iterate arrows are left out of the end-on view); ``scale``
-    the arrows' scale in words (``"1 m = 200 kN"``), shown in the 3D views' titles.
+    the arrows' scale in words (``"1 m = 200 kN"``) and ``headline`` the verdict, in the main
+    view's title.
     """
     frame = frame or Frame(0.0, 1.5, 1.0)
     objective = _plot(
         f"{paths.SIGNALS}/objective", f"Objective phi (evaluated in {force_unit})", legend=False
     )
     if timeline == "iteration":
-        right = [objective, *_series("normal_force", "N", "Normal force")]
+        plots = [*_series("normal_force", "N", "Normal force"), objective]
     else:
-        right = [
-            rrb.Tabs(
-                objective,
-                _plot(f"{paths.SIGNALS}/iterations", "Solver iterations", legend=False),
-            ),
-            _all_clamps("normal_force", "Normal force [N]"),
-        ]
+        plots = [_all_clamps("normal_force", "Normal force per clamp [N]")]
         if with_pressure:
-            right.append(_all_clamps("pressure", "Cylinder pressure (gauge) [Pa]"))
-    right.append(_tabs())
-    return _layout(frame, list(names), scale, right, bar_charts(force_unit, with_pressure),
-                   timeline)
+            plots.append(_all_clamps("pressure", "Cylinder pressure (gauge) per clamp [Pa]"))
+        plots += [objective,
+                  _plot(f"{paths.SIGNALS}/iterations", "Solver iterations", legend=False)]
+    return _layout(frame, list(names), scale, plots, bar_charts(force_unit, with_pressure),
+                   timeline, headline)
 
 
 def hold_blueprint(frame: Frame, names: list[str], scale: str, force_unit: str,
-                   exaggeration: float, with_targets: bool = True) -> rrb.Blueprint:
+                   exaggeration: float, with_targets: bool = True,
+                   headline: str = "") -> rrb.Blueprint:
     """Layout for a forward check (no timeline): the 3D views (the displaced part's factor in
-    their titles) over the set pressures and the normal forces (actual, and the targets beside
-    them); on the right the cone use (colour: stick or slip), the tangential forces and the
-    tabs."""
-    pair = ": actual | target (blue)" if with_targets else " (colour: cone use)"
+    their titles); the set pressures, the normal forces (actual, and the targets beside them),
+    the cone use (magenta: the pad slips) and the tangential forces in tabs; the tabs."""
+    pair = ": actual | target (cyan)" if with_targets else " (colour: cone use)"
     bars = [
-        bar_chart("pressure", "Set pressure [bar] (grey: up to the supply)"),
+        bar_chart("pressure", "Set pressure [bar] (x: clamp number; grey: up to the supply)"),
         bar_chart("normal_force", f"Normal force [{force_unit}]{pair}"),
-    ]
-    right = [
-        bar_chart("cone_use", "Cone use [%] (green: pad sticks, red: slips)"),
+        bar_chart("cone_use", "Cone use [%] (magenta: the pad slips)"),
         bar_chart("tangential_force", f"Tangential force [{force_unit}]{pair}"),
-        _tabs(),
     ]
-    return _layout(frame, list(names), scale, right, bars, "step",
-                   f"part displaced x{exaggeration:g}", right_shares=[2, 2, 3], load_label=False)
+    return _layout(frame, list(names), scale, [], bars, "step", headline,
+                   f"part displaced x{exaggeration:g}")
 
 
-def roll_blueprint(frame: Frame, names: list[str], scale: str, force_unit: str) -> rrb.Blueprint:
-    """Layout for a roll over ``time``: the 3D views (the fixture turning) over the chamber
-    pressures and the delivered normal forces at the time cursor; on the right target and
-    delivered normal forces, chamber pressures, the least slip margin and the slip over the
-    whole roll, and the tabs (log, scenario)."""
+def roll_blueprint(frame: Frame, names: list[str], scale: str, force_unit: str,
+                   headline: str = "") -> rrb.Blueprint:
+    """Layout for a roll over ``time``: the 3D views (the fixture turning), the chamber
+    pressures and the delivered normal forces at the time cursor in tabs; the delivered and
+    target normal forces, chamber pressures, the least slip margin and the slip over the whole
+    roll in tabs with the log and the scenario."""
     bars = [
         bar_chart("pressure", "Chamber pressure per clamp [bar] (grey: up to the supply)"),
         bar_chart("normal_force", f"Delivered normal force per clamp [{force_unit}] (colour: "
                                   "cone use)"),
     ]
-    right = [
-        _plot(f"{paths.SIGNALS}/normal_force", "Normal force: target (thin) and delivered [N]",
-              legend=False),
-        _plot(f"{paths.SIGNALS}/pressure", "Chamber pressure (gauge) [Pa]", legend=False),
+    normal = f"{paths.SIGNALS}/normal_force"
+    plots = [
+        _plot(normal, "Delivered normal force per clamp [N]",
+              contents=[f"+ {normal}/*/delivered"]),
+        _plot(normal, "Normal force: target (thin) and delivered [N]", legend=False),
+        _plot(f"{paths.SIGNALS}/pressure", "Chamber pressure (gauge) per clamp [Pa]"),
         _plot(f"{paths.SIGNALS}/slip_margin", "Least slip margin over the pads (1 - cone use)",
               legend=False),
-        _plot(f"{paths.SIGNALS}/slip", "Slip of each pad since the roll began [mm]",
-              legend=False),
-        _tabs(table=False),
+        _plot(f"{paths.SIGNALS}/slip", "Slip of each pad since the roll began [mm]"),
     ]
-    return _layout(frame, list(names), scale, right, bars, "time",
-                   right_shares=[3, 2, 2, 2, 2], load_label=False)
+    return _layout(frame, list(names), scale, plots, bars, "time", headline, table=False)
 
 
-def infeasible_blueprint(frame: Frame | None = None, names: list[str] = ()) -> rrb.Blueprint:
-    """Layout for a load with no solution: the fixture and the text log saying why."""
+def infeasible_blueprint(frame: Frame | None = None, names: list[str] = (),
+                         headline: str = "") -> rrb.Blueprint:
+    """Layout for a load with no solution: the verdict, the fixture and the log saying why."""
     frame = frame or Frame(0.0, 1.5, 1.0)
-    tabs = rrb.Tabs(
-        rrb.TextLogView(origin=paths.LOG, name="Log"),
-        rrb.TextDocumentView(origin=paths.INFO, name="Scenario"),
-    )
+    end_on, perspective = views_3d(frame, list(names), headline=headline)
     return rrb.Blueprint(
-        rrb.Vertical(rrb.Horizontal(*views_3d(frame, list(names))), tabs, row_shares=[3, 1]),
+        rrb.Horizontal(
+            rrb.Vertical(verdict_view(), end_on, row_shares=VERDICT_SHARES),
+            rrb.Vertical(perspective, rrb.Tabs(*_documents(table=False), active_tab=0),
+                         row_shares=[1, 1]),
+            column_shares=[3, 2]),
         rrb.BlueprintPanel(state="collapsed"),
         rrb.SelectionPanel(state="collapsed"),
         rrb.TimePanel(timeline="iteration", state="collapsed"),

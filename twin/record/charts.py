@@ -1,5 +1,8 @@
 """Per-clamp bar charts and the clamp table: the numbers of one load case at a glance.
 
+Bars stand at x = the clamp's number, read from its name (``clamp_7`` at 7, also when another
+clamp is lost); a number missing from 1..N (a lost clamp, e.g. a clamp-failure case) gets a
+dark grey marker below the axis (``charts/<kind>/lost_<n>``).
 ``charts/pressure/<clamp>``: one bar per clamp at x = its number, the cylinder's gauge pressure
 [bar] in its arm's colour (:func:`~twin.record.colors.pressure_rgb`, red above the supply);
 ``charts/pressure/supply`` is a grey band from 0 to the supply pressure, so its top edge is the
@@ -12,6 +15,8 @@ changes (positions and a colour that stays the same are static).
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import rerun as rr
 
@@ -20,6 +25,18 @@ from . import colors, paths
 
 BAR_WIDTH = 0.7
 SUPPLY_RGBA = [150, 150, 165, 70]
+LOST_DEPTH = 0.06
+"""A lost clamp's marker reaches this share of the chart's scale below the axis."""
+
+
+def clamp_numbers(names) -> tuple[list[int], list[int]]:
+    """(the number of each clamp, the numbers missing from 1..largest): ``clamp_7`` is 7. Names
+    that do not all end in distinct numbers are numbered 1..N in order, with none missing."""
+    found = [re.search(r"(\d+)$", str(n)) for n in names]
+    numbers = [int(m[1]) for m in found if m]
+    if len(numbers) != len(names) or len(set(numbers)) != len(numbers) or min(numbers) < 1:
+        return list(range(1, len(names) + 1)), []
+    return numbers, sorted(set(range(1, max(numbers) + 1)) - set(numbers))
 
 
 def _bar(value: float, number: int, rgb, offset: float = 0.0,
@@ -42,25 +59,37 @@ def force_bars(normal_N, cone_use, unit: str) -> list[tuple[float, np.ndarray]]:
 
 def log_bars(rec: rr.RecordingStream, kind: str, names: list[str], bars, group: str = "",
              offset: float = 0.0, width: float = BAR_WIDTH) -> None:
-    """One bar per clamp under ``charts/<kind>/<clamp>``, static; with ``group`` under
-    ``charts/<kind>/<group>/<clamp>``, shifted by ``offset`` (two bars side by side per clamp,
-    e.g. the actual and the target force)."""
-    for i, (name, (value, rgb)) in enumerate(zip(names, bars)):
+    """One bar per clamp under ``charts/<kind>/<clamp>``, static, at x = its number; with
+    ``group`` under ``charts/<kind>/<group>/<clamp>``, shifted by ``offset`` (two bars side by
+    side per clamp, e.g. the actual and the target force)."""
+    numbers, _ = clamp_numbers(names)
+    for number, name, (value, rgb) in zip(numbers, names, bars):
         entity = paths.chart(kind, f"{group}/{name}" if group else name)
-        rec.log(entity, _bar(value, i + 1, rgb, offset, width), static=True, strict=True)
+        rec.log(entity, _bar(value, number, rgb, offset, width), static=True, strict=True)
+
+
+def log_lost(rec: rr.RecordingStream, kind: str, names: list[str], scale: float) -> list[int]:
+    """Static dark grey markers below the axis at the numbers of lost clamps (``scale``: the
+    chart's typical height); returns those numbers."""
+    _, lost = clamp_numbers(names)
+    for number in lost:
+        rec.log(paths.chart(kind, f"lost_{number}"),
+                _bar(-LOST_DEPTH * scale, number, colors.LOST_RGB), static=True, strict=True)
+    return lost
 
 
 def log_bar_sequence(rec, line, kind: str, names: list[str], per_case) -> None:
     """Bars over a sequence: ``per_case`` (K) holds the bars of each load case, or None (no
     bars there). Positions static, the colour static unless it changes, the value per tick."""
     count = len(per_case)
+    numbers, _ = clamp_numbers(names)
     for i, name in enumerate(names):
         entity = paths.chart(kind, name)
         rgb = [None if bars is None else tuple(int(c) for c in bars[i][1]) for bars in per_case]
         fixed = len(set(rgb) - {None}) <= 1
         colour = next((c for c in rgb if c is not None), (128, 128, 128))
         static = [  # all of a bar but its value (and its colour if that changes)
-            batch for batch in _bar(0.0, i + 1, colour).as_component_batches()
+            batch for batch in _bar(0.0, numbers[i], colour).as_component_batches()
             if not str(batch.component_descriptor().component).endswith(
                 ("values",) if fixed else ("values", "color"))
         ]
@@ -76,16 +105,20 @@ def log_bar_sequence(rec, line, kind: str, names: list[str], per_case) -> None:
     rec.reset_time()
 
 
-def log_supply(rec: rr.RecordingStream, count: int, supply_Pa) -> None:
-    """Static grey band from 0 to the supply [bar] across all clamps (its top: the supply line)."""
+def log_supply(rec: rr.RecordingStream, names, supply_Pa) -> None:
+    """Static grey band from 0 to the supply [bar] across all clamps (its top: the supply
+    line), and a lost clamp's marker below it."""
     supply = float(np.max(supply_Pa)) / 1e5
+    numbers, _ = clamp_numbers(names)
+    low, high = min(numbers), max(numbers)
     rec.log(
         paths.chart("pressure", "supply"),
-        rr.BarChart([supply], abscissa=[1 - BAR_WIDTH / 2], widths=[count - 1 + BAR_WIDTH],
+        rr.BarChart([supply], abscissa=[low - BAR_WIDTH / 2], widths=[high - low + BAR_WIDTH],
                     color=SUPPLY_RGBA),
         static=True,
         strict=True,
     )
+    log_lost(rec, "pressure", names, supply)
 
 
 def clamp_details(result, statics) -> dict[str, np.ndarray]:

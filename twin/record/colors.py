@@ -1,39 +1,72 @@
-r"""Colours that carry a number: cone use and pressure against the supply (pure numpy).
+r"""Colours, one meaning each, in every recording (pure numpy).
 
-Cone use :math:`u_i = \|f_{t,i}\| / (\mu f_{z,i})` (0: purely normal, 1: on the cone, see
-:func:`twin.contact.cone_use`) runs green -> amber -> red, linearly between the stops of
-:data:`CONE_USE_STOPS`; a force on or outside its cone (u >= 1, or no normal force) is red.
-The force arrow and the friction cone of a clamp share its colour (the cone a lighter,
-translucent tint of it, :func:`cone_tint`, so the arrow inside stands out).
+==================  =======================================================================
+colour              meaning
+==================  =======================================================================
+blue (light->deep)  a cylinder's pressure within the supply, 0 -> the supply (arm bodies,
+                    pressure bars)
+red                 a cylinder that needs more than the supply: the arms cannot deliver it
+green->yellow->     a force's cone use :math:`u_i = \|f_{t,i}\| / (\mu f_{z,i})`, 0 -> 50 %
+orange              -> on the cone (force arrows, friction cones, normal-force bars)
+magenta             a pad that slips (pads, their labels and cone-use bars)
+cyan                the optimizer's forces where they are not what the clamps do: its targets
+                    beside the delivered forces, its iterate in a solve
+violet              what loads the part from outside: gravity and the load L = -w
+white               the displaced part of a forward check (exaggerated)
+dark grey           a lost clamp (its bar's marker below the axis)
+light grey          no meaning: labels, the scale arrow, the supply band, a sticking pad
+==================  =======================================================================
 
-An arm's bodies are coloured by :math:`r_i = p_i / p_\text{supply}`: steel blue at 0, yellow at
-0.6, orange at the supply, and red above it (:data:`OVER_SUPPLY_RGB`): the clamp needs more
-than the supply.
-
-A pad of the forward twin is green while it sticks and red when it slips
-(:func:`stick_slip_rgb`).
-
-Every function returns uint8 RGB rows, (N, 3).
+Plot lines are the exception: their colours name the clamps (the legend says which). Every
+function returns uint8 RGB rows, (N, 3); :data:`MEANINGS` is the table above, for the docs.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-CONE_USE_STOPS = ((0.0, (40, 175, 80)), (0.5, (235, 190, 40)), (1.0, (220, 45, 45)))
-"""(cone use, RGB) stops: green, amber, red."""
+CONE_USE_STOPS = ((0.0, (40, 175, 80)), (0.5, (235, 200, 40)), (1.0, (250, 120, 20)))
+"""(cone use, RGB) stops: green, yellow, orange (on the cone; no red)."""
 
-PRESSURE_STOPS = ((0.0, (90, 140, 200)), (0.6, (225, 200, 70)), (1.0, (245, 135, 40)))
-"""(pressure / supply, RGB) stops within the supply: steel blue, yellow, orange."""
+PRESSURE_STOPS = ((0.0, (175, 190, 210)), (0.6, (80, 130, 215)), (1.0, (40, 65, 175)))
+"""(pressure / supply, RGB) stops within the supply: light grey-blue, blue, deep blue."""
 
 OVER_SUPPLY_RGB = (215, 35, 35)
-"""An arm whose cylinder needs more than the supply pressure."""
+"""An arm whose cylinder needs more than the supply pressure: the only red."""
 
 CONE_ALPHA = 70
 """Opacity of a friction cone (0..255)."""
 
-STICK_RGB = (40, 175, 80)
-SLIP_RGB = (220, 45, 45)
+SLIP_RGB = (225, 60, 200)
+"""A pad that slips: magenta."""
+OPTIMIZER_RGB = (40, 200, 225)
+"""The optimizer's forces beside what the clamps do (targets, the iterate): cyan."""
+LOAD_RGB = (160, 110, 245)
+"""Gravity and the load on the part: violet."""
+DISPLACED_RGB = (245, 245, 245)
+"""The displaced part: white."""
+LOST_RGB = (70, 70, 78)
+"""A lost clamp's marker: dark grey."""
+STICK_RGB = (125, 125, 135)
+"""A pad that sticks: the neutral grey of labels and felt (no meaning of its own)."""
+NEUTRAL_RGB = (200, 200, 205)
+"""Labels, the scale arrow, the supply band: light grey, no meaning."""
+
+MEANINGS = (
+    ("blue, light to deep", ("a cylinder's pressure within the supply, from 0 to the supply "
+     "(arm bodies, pressure bars)")),
+    ("red", "a cylinder that needs more than the supply: the arms cannot deliver that force"),
+    ("green, yellow, orange", ("a force's cone use, 0, 50 %, on the cone (force arrows, "
+     "friction cones, normal-force bars)")),
+    ("magenta", "a pad that slips (its pad plate and felt, its label, its cone-use bar)"),
+    ("cyan", ("the optimizer's forces beside what the clamps do: its targets in a forward "
+     "check or a roll, its iterate in a solve")),
+    ("violet", "what loads the part from outside: gravity and the load L = -w"),
+    ("white", "the displaced part of a forward check (exaggerated)"),
+    ("dark grey", "a lost clamp: a short bar below the axis at its number"),
+    ("light grey", "no meaning: labels, the scale arrow, the supply band, a pad that sticks"),
+)
+"""(colour, meaning) rows, as docs/recordings.md states them."""
 
 
 def _ramp(values: np.ndarray, stops) -> np.ndarray:
@@ -46,7 +79,7 @@ def _ramp(values: np.ndarray, stops) -> np.ndarray:
 
 
 def cone_use_rgb(cone_use) -> np.ndarray:
-    """Colour of each cone use (N,) -> (N, 3); NaN and inf (no normal force) are red."""
+    """Colour of each cone use (N,) -> (N, 3); NaN and inf (no normal force) are on the cone."""
     u = np.atleast_1d(np.asarray(cone_use, dtype=float))
     return _ramp(np.where(np.isfinite(u), u, 1.0), CONE_USE_STOPS)
 
@@ -60,11 +93,16 @@ def pressure_rgb(pressure_Pa, supply_Pa) -> np.ndarray:
     return rgb
 
 
-def stick_slip_rgb(slipping) -> np.ndarray:
-    """Colour of each pad (N,) -> (N, 3): :data:`SLIP_RGB` where it slips, else
-    :data:`STICK_RGB`."""
+def slip_rgb(slipping, otherwise) -> np.ndarray:
+    """Magenta where a pad slips, else ``otherwise`` (N, 3) (or one RGB), (N, 3)."""
     slipping = np.atleast_1d(np.asarray(slipping, dtype=bool))
-    return np.where(slipping[..., None], SLIP_RGB, STICK_RGB).astype(np.uint8)
+    other = np.broadcast_to(np.asarray(otherwise, dtype=np.uint8), (len(slipping), 3))
+    return np.where(slipping[..., None], SLIP_RGB, other).astype(np.uint8)
+
+
+def stick_slip_rgb(slipping, stick=STICK_RGB) -> np.ndarray:
+    """A pad's colour (N,) -> (N, 3): magenta where it slips, else grey."""
+    return slip_rgb(slipping, stick)
 
 
 def cone_tint(rgb) -> np.ndarray:

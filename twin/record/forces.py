@@ -4,7 +4,7 @@ A force f_i [N] is drawn from its contact point r_i along f_i, |f_i| / ``newtons
 long [m] (:func:`~twin.record.geometry.force_scale`: a round number, the largest force at most
 0.5 R long), so it points into the part and lies inside its friction cone exactly when f_i
 does. Its colour is :func:`~twin.record.colors.cone_use_rgb` of its cone use
-:math:`\|f_t\| / (\mu f_z)` (green: purely normal, red: on the cone). Arrows are float32 in
+:math:`\|f_t\| / (\mu f_z)` (green: purely normal, orange: on the cone). Arrows are float32 in
 Rerun; each force entity also carries the exact float64 ``force_N`` (3,), ``normal_force_N``
 and ``cone_use``. The legend (``world/legend``) is an arrow of a round force with its value
 and the exact ``newtons_per_metre``, in the world (it stays put when the fixture rolls). The
@@ -24,10 +24,10 @@ from ..units import force_scale as unit_scale
 from . import colors, geometry, moving, paths
 from .scene import part_size
 
-START_RGB = [60, 130, 235]
-ITERATE_RGB = [240, 200, 40]
-LOAD_RGB = [190, 80, 230]
-LEGEND_RGB = [230, 230, 230]
+START_RGB = list(colors.OPTIMIZER_RGB)
+ITERATE_RGB = list(colors.OPTIMIZER_RGB)
+LOAD_RGB = list(colors.LOAD_RGB)
+LEGEND_RGB = list(colors.NEUTRAL_RGB)
 ARROW_LENGTH_OF_R = 0.5
 """The largest force is drawn at most this fraction of the part radius long."""
 

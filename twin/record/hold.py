@@ -5,18 +5,20 @@ Built like a solve on :class:`~twin.record.setting.Setting`, all static (one sta
 - the world with gravity, the part, ring, contact frames and cones (coloured by cone use);
 - the arms as bodies, posed by the arm statics of the actual forces under the gravity the
   forward solve used, coloured by the set pressure against the supply; their pads
-  (``pad_plate``, ``felt``) green where the pad sticks, red where it slips;
+  (``pad_plate``, ``felt``) grey where the pad sticks, magenta where it slips;
 - the actual forces (``fixture/<clamp>/force``, coloured by cone use) and the optimizer's
-  targets (``fixture/<clamp>/target_force``, blue) on one scale, its legend, the load;
-- short labels outside the arms (``clamp_4 9.0 kN``, light green: the pad sticks, light red:
-  it slips), exact numbers on each label;
+  targets (``fixture/<clamp>/target_force``, cyan) on one scale, its legend, the load;
+- short labels outside the arms (``clamp_4 9.0 kN``, light grey: the pad sticks, light
+  magenta: it slips), exact numbers on each label;
 - the part displaced by the forward solve's rigid motion (u, theta), exaggerated by a round
   factor stated in the views' titles (``fixture/part_displaced``: the Transform3D of the
   exaggerated motion over the part's outline and section; exact ``translation_m``,
   ``rotation_rad``, ``exaggeration`` and the 4x4 ``placement`` beside);
 - bar charts of the set pressures (with the supply), of the normal and tangential forces
   (actual and target side by side) and of the cone use (stick/slip colour); the clamp table;
-- the verdict and the report lines in the text log (a ``step`` timeline at 0).
+- the verdict (:mod:`twin.record.verdict`: held or not, within the supply or over it) in the
+  first view and the main view's title; the report lines in the text log (a ``step``
+  timeline at 0).
 """
 
 from __future__ import annotations
@@ -26,14 +28,16 @@ from pathlib import Path
 import numpy as np
 import rerun as rr
 
+from ..progress import Stages
 from ..units import force_scale as unit_scale
 from . import arms as arm_log
 from . import blueprint, charts, colors, forces, geometry, paths, scene, textlog
 from .setting import Setting, gravity_note
+from .verdict import log_verdict, verdict
 from .writer import open_recording
 
 TARGET_RGB = forces.START_RGB
-DISPLACED_RGB = [250, 190, 40]
+DISPLACED_RGB = list(colors.DISPLACED_RGB)
 SHOWN_DISPLACEMENT_OF_R = 0.2
 """The largest pad displacement is drawn 8 to 20 % of the part radius long (a round factor)."""
 DISPLACED = paths.DISPLACED
@@ -69,7 +73,8 @@ def pad_rgb(states) -> np.ndarray:
 
 
 def label_rgb(states) -> np.ndarray:
-    """A label's colour: light green where the pad sticks, light red where it slips, (N, 3)."""
+    """A label's colour: light grey where the pad sticks, light magenta where it slips,
+    (N, 3)."""
     return np.rint(0.45 * pad_rgb(states) + 0.55 * 255).astype(np.uint8)
 
 
@@ -105,7 +110,7 @@ def _target_parts(problem, targets_N) -> tuple[np.ndarray, np.ndarray]:
 def _log_charts(rec, setting: Setting, result, statics) -> None:
     names, unit = setting.names, setting.scenario.force_unit
     s = unit_scale(unit)
-    charts.log_supply(rec, len(names), statics.supply_pressure_Pa)
+    charts.log_supply(rec, names, statics.supply_pressure_Pa)
     charts.log_bars(rec, "pressure", names,
                     charts.pressure_bars(result.pressures_Pa, statics.supply_pressure_Pa))
     use_rgb = [b[1] for b in charts.force_bars(result.normal_forces_N, result.cone_use, unit)]
@@ -120,6 +125,7 @@ def _log_charts(rec, setting: Setting, result, statics) -> None:
         charts.log_bars(rec, kind, names, [(v / s, c) for v, c in zip(values, use_rgb)],
                         "actual", -PAIR_OFFSET if pair else 0.0,
                         PAIR_WIDTH if pair else charts.BAR_WIDTH)
+        charts.log_lost(rec, kind, names, float(np.max(values)) / s)
         if pair:
             charts.log_bars(rec, kind, names, [(v / s, TARGET_RGB) for v in target[kind]],
                             "target", PAIR_OFFSET, PAIR_WIDTH)
@@ -155,21 +161,23 @@ def record_hold(path, result, lines: list[str] | None = None) -> Path:
     shown = [result.forces_N] + ([] if result.target_forces_N is None
                                  else [result.target_forces_N])
     scale = forces.Scale.for_forces(np.concatenate(shown), setting.radius)
+    warn = gravity_note(setting, result.gravity_mps2)
+    found = verdict("hold", result, statics.supply_pressure_Pa, warn)
     layout = blueprint.hold_blueprint(setting.frame, names, forces.scale_text(scale, unit), unit,
-                                      factor, result.target_forces_N is not None)
+                                      factor, result.target_forces_N is not None, found.title())
     lines = hold_lines(result) if lines is None else lines
-    verdict = "held" if result.held else "NOT HELD"
     note = (f"part displacement drawn x{factor:g} (largest at a pad "
-            f"{1e3 * result.pad_displacement_m:.3f} mm); pads green = stick, red = slip; "
+            f"{1e3 * result.pad_displacement_m:.3f} mm); pads grey = stick, magenta = slip; "
             "arrows: actual forces coloured by cone use"
-            + ("; blue: the optimizer's targets" if result.target_forces_N is not None else "")
+            + ("; cyan: the optimizer's targets" if result.target_forces_N is not None else "")
             + ("" if result.held else "; not held: the displacement is the forward solve's last "
                "iterate, the forces the limit state's"))
-    warn = gravity_note(setting, result.gravity_mps2)
     entries = [note, *lines] + ([warn] if warn else [])
-    with open_recording(path, name=f"{scenario.name}: forward check ({verdict})",
+    with open_recording(path, name=f"{scenario.name}: forward check: {found.headline}",
                         blueprint=layout,
-                        application_id=blueprint.application_id(scenario.name, "hold")) as rec:
+                        application_id=blueprint.application_id(scenario.name, "hold")) as rec, \
+            Stages(f"recording {Path(path).name}", 1):
+        log_verdict(rec, found)
         setting.log_world(rec)
         scene.log_fixture(rec, scenario, problem, names, setting.reach, result.cone_use)
         forces.log_load(rec, scenario, problem.wrench_N)
@@ -189,6 +197,7 @@ def record_hold(path, result, lines: list[str] | None = None) -> Path:
                          details, label_rgb(result.states))
         _log_charts(rec, setting, result, statics)
         level = "INFO" if result.held else "WARN"
+        entries = [found.headline, *entries]
         textlog.send_entries(rec, rr.TimeColumn("step", sequence=np.zeros(len(entries), int)),
                              [level] * len(entries), entries)
         textlog.log_info(rec, scenario, [*entries, f"gravity: {setting.gravity_source}"])

@@ -29,6 +29,7 @@
     clamps                           per-clamp table (markdown): forces, cone use, pressures
     log                              text log (why a load is infeasible, solver messages)
     info                             the scenario, as a markdown document
+    verdict                          the recording's answer (markdown; the first view shows it)
 
 Every ``fixture/...`` entity without a transform of its own is in the object frame [m].
 """
@@ -53,6 +54,7 @@ SIGNALS = "signals"
 CLAMPS = "clamps"
 LOG = "log"
 INFO = "info"
+VERDICT = "verdict"
 GROUPS = ("upper", "lower")
 
 

@@ -128,6 +128,40 @@ def read_blueprint(path: str | Path) -> dict[str, Any]:
     }
 
 
+def shown_views(path: str | Path) -> list[dict[str, Any]]:
+    """The views the file's default blueprint shows when it opens: every view reachable from the
+    root container through the active tab of each ``Tabs`` (the others are behind a tab),
+    each as ``{"class", "origin", "name"}``."""
+    import uuid
+
+    stores = RrdReader(path).blueprints()
+    if not stores:
+        return []
+    data = read_rrd(path, store=stores[-1])
+
+    def last(entity: str, key: str):
+        comps = data.get(entity, {})
+        return comps[key][-1][1] if key in comps else None
+
+    root = last("viewport", "ViewportBlueprint:root_container")
+    if root is None:
+        return []
+    shown, todo = [], [f"container/{uuid.UUID(bytes=bytes(np.asarray(root[0], np.uint8)))}"]
+    while todo:
+        entity = todo.pop(0)
+        if entity.startswith("view/"):
+            shown.append({"class": last(entity, "ViewBlueprint:class_identifier")[0],
+                          "origin": last(entity, "ViewBlueprint:space_origin")[0],
+                          "name": (last(entity, "ViewBlueprint:display_name") or [""])[0]})
+            continue
+        contents = [str(c).lstrip("/") for c in last(entity, "ContainerBlueprint:contents") or []]
+        if int(last(entity, "ContainerBlueprint:container_kind")[0]) == 1:  # Tabs
+            active = last(entity, "ContainerBlueprint:active_tab")
+            contents = [str(active[0]).lstrip("/")] if active is not None else contents[:1]
+        todo += contents
+    return shown
+
+
 def rerun_cli() -> list[str]:
     """The command that runs the ``rerun`` CLI of this environment."""
     exe = Path(sys.executable).with_name("rerun")

@@ -11,13 +11,16 @@ timeline (one tick per sample of the roll):
   the tolerance) with the exact numbers;
 - the arms as bodies at :data:`MAX_POSES` samples at most (chosen the same way):
   posed by the arm statics of the delivered forces under the gravity of that sample, coloured
-  by the chamber pressure against the supply, their pads green, red once they have slipped;
+  by the chamber pressure against the supply, their pads grey, magenta once they have
+  slipped;
   the bar charts of chamber pressures (with the supply) and delivered normal forces at the
   same times;
 - the series over the whole roll: per clamp the target and delivered normal force [N], the
   chamber pressure [Pa], the slip [mm] (with the tolerance), and the least slip margin over
-  the pads (1 - cone use; -1 where the part is lost); the text log says when and where the
-  first pad slipped.
+  the pads (1 - cone use; -1 where the part is lost), each series named by its clamp; the
+  verdict (:mod:`twin.record.verdict`: slips or not, within the supply or over it) in the
+  first view and the main view's title; the text log says when and where the first pad
+  slipped.
 """
 
 from __future__ import annotations
@@ -27,10 +30,12 @@ from pathlib import Path
 import numpy as np
 import rerun as rr
 
+from ..progress import Stages
 from . import arms as arm_log
 from . import blueprint, charts, colors, forces, paths, scene, series, textlog, world
 from .setting import Setting
 from .timeline import sequence_timeline
+from .verdict import log_verdict, verdict
 from .writer import open_recording
 
 MAX_DRAWN = 300
@@ -86,13 +91,13 @@ def _log_series(rec, index, setting: Setting, result) -> None:
     for i, name in enumerate(names):
         rgb = series.color(i)
         series.send_series(rec, f"{paths.SIGNALS}/normal_force/{name}/target", index,
-                           s["target_N"][:, i], f"{name} target [N]", rgb, width=1.0)
+                           s["target_N"][:, i], f"{name} target", rgb, width=1.0)
         series.send_series(rec, f"{paths.SIGNALS}/normal_force/{name}/delivered", index,
-                           s["normal_N"][:, i], f"{name} delivered [N]", rgb, width=2.5)
+                           s["normal_N"][:, i], name, rgb, width=2.5)
         series.send_series(rec, f"{paths.SIGNALS}/pressure/{name}", index,
-                           s["pressure_Pa"][:, i], f"{name} [Pa]", rgb)
+                           s["pressure_Pa"][:, i], name, rgb)
         series.send_series(rec, f"{paths.SIGNALS}/slip/{name}", index,
-                           1e3 * np.nan_to_num(s["slip_m"][:, i]), f"{name} [mm]", rgb)
+                           1e3 * np.nan_to_num(s["slip_m"][:, i]), name, rgb)
     tolerance = np.full(len(s["time_s"]), 1e3 * result.pneumatics.slip_tolerance_m)
     series.send_series(rec, f"{paths.SIGNALS}/slip/tolerance", index, tolerance,
                        "slip tolerance [mm]", [235, 235, 235], width=1.0)
@@ -139,17 +144,25 @@ def record_roll(path, result) -> Path:
     delivered = np.asarray(s["forces_N"], dtype=float)
     use = np.asarray(s["cone_use"], dtype=float)
     scale = forces.Scale.for_forces(np.nan_to_num(delivered).reshape(-1, 3), setting.radius)
-    layout = blueprint.roll_blueprint(setting.frame, names, forces.scale_text(scale, unit), unit)
-    title = f"{scenario.name}: roll by {result.motion.turn_deg:g} deg"
+    supply = supply_Pa(result, arms)
+    found = verdict("roll", result, supply)
+    layout = blueprint.roll_blueprint(setting.frame, names, forces.scale_text(scale, unit), unit,
+                                      found.title())
+    title = f"{scenario.name}: roll by {result.motion.turn_deg:g} deg: {found.headline}"
     lines = result.lines()
     with open_recording(path, name=title, blueprint=layout,
-                        application_id=blueprint.application_id(scenario.name, "roll")) as rec:
+                        application_id=blueprint.application_id(scenario.name, "roll")) as rec, \
+            Stages(f"recording {Path(path).name}", 4) as stage:
+        stage("the fixture turning")
+        log_verdict(rec, found)
         setting.log_world(rec, rotate=False)
         world.log_roll(rec, index, setting.gravity, np.degrees(s["angle_rad"]))
         scene.log_fixture(rec, scenario, problem, names, setting.reach, cones_later=True)
         at = rr.TimeColumn("time", duration=t[drawn])
         forces.log_load(rec, scenario, s["wrench_N"][drawn], at)
+        stage("the arms")
         arm_log.log_sequence(rec, rr.TimeColumn("time", duration=t[rows]), setting.bodies, poses)
+        stage("the forces and the labels")
         scene.log_cone_colours(rec, at, names, use[drawn])
         forces.log_force_sequence(rec, at, problem, names, delivered[drawn], use[drawn], scale)
         scene.log_label_sequence(rec, at, problem, names, s["normal_N"][drawn], unit,
@@ -158,9 +171,9 @@ def record_roll(path, result) -> Path:
                                      "pressure_Pa": s["pressure_Pa"][drawn]},
                                  np.where(slipped[drawn], "slipped", ""))
         forces.log_legend(rec, scenario, scale, setting.legend_at())
+        stage("the bars, the series and the log")
         line = sequence_timeline("time", t[rows], len(rows))
-        supply = supply_Pa(result, arms)
-        charts.log_supply(rec, len(names), supply)
+        charts.log_supply(rec, names, supply)
         charts.log_bar_sequence(rec, line, "pressure", names, [
             charts.pressure_bars(s["pressure_Pa"][k], supply) for k in rows])
         charts.log_bar_sequence(rec, line, "normal_force", names, [
@@ -178,7 +191,7 @@ def record_roll(path, result) -> Path:
         textlog.log_info(rec, scenario, [
             *lines,
             ("the fixture turns with the part in the world, gravity stays down; arrows: the "
-             "delivered forces coloured by cone use; pads green while they hold, red once "
+             "delivered forces coloured by cone use; pads grey while they hold, magenta once "
              "slipped"),
             (f"arms posed by the statics of the delivered forces at {len(rows)} of the {count} "
              "samples, coloured by the chamber pressure against the supply"),

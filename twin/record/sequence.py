@@ -17,11 +17,14 @@ import numpy as np
 
 from ..errors import InfeasibleLoad, RecordingInputError
 from ..pipeline import Outcome
+from ..progress import Stages
+from ..units import force_scale as unit_scale
 from . import arms as arm_log
 from . import blueprint, charts, forces, scene, series, textlog, world
 from .setting import Setting
 from .solve import check_result
 from .timeline import SequenceTimeline, sequence_timeline
+from .verdict import log_verdict, verdict
 from .writer import open_recording
 
 
@@ -64,7 +67,7 @@ def _log_per_case(rec, line: SequenceTimeline, setting: Setting, results, solved
     """Bar charts and the clamp table at every tick (Rerun takes no columns of them)."""
     names, unit = setting.names, setting.scenario.force_unit
     if statics is not None:
-        charts.log_supply(rec, len(names), statics[0].supply_pressure_Pa)
+        charts.log_supply(rec, names, statics[0].supply_pressure_Pa)
         charts.log_bar_sequence(rec, line, "pressure", names, [
             charts.pressure_bars(s.pressure_Pa, s.supply_pressure_Pa) if ok else None
             for s, ok in zip(statics, solved)
@@ -73,6 +76,9 @@ def _log_per_case(rec, line: SequenceTimeline, setting: Setting, results, solved
         charts.force_bars(r.normal_forces_N, r.cone_use, unit) if ok else None
         for r, ok in zip(results, solved)
     ])
+    largest = max((float(np.max(r.normal_forces_N)) for r, ok in zip(results, solved) if ok),
+                  default=1.0)
+    charts.log_lost(rec, "normal_force", names, largest / unit_scale(unit))
     texts = []
     for k, (r, ok) in enumerate(zip(results, solved)):
         head = f"**{line.step_label(k)}" + (": infeasible** (see the log)" if not ok else "**")
@@ -123,14 +129,17 @@ def record_sequence(path, timeline_name: str, timeline_values, outcomes, roll_de
     unit = scenario.force_unit
     scale = forces.Scale.for_forces(np.array([r.forces_N for r in ok]).reshape(-1, 3)
                                     if ok else np.zeros((1, 3)), setting.radius)
+    found = verdict("sequence", outcomes, solved, statics, f"'{line.given}'")
     layout = blueprint.run_blueprint(line.name, unit, statics is not None, setting.frame,
-                                     setting.names, forces.scale_text(scale, unit))
+                                     setting.names, forces.scale_text(scale, unit), found.title())
     kind = f"sequence {line.given}" + (" roll" if roll_deg is not None else "")
     index = line.column()
     with open_recording(
-        path, name=f"{scenario.name}: {count} load cases over {line.given}", blueprint=layout,
-        application_id=blueprint.application_id(scenario.name, kind),
-    ) as rec:
+        path, name=f"{scenario.name}: {count} load cases over {line.given}: {found.headline}",
+        blueprint=layout, application_id=blueprint.application_id(scenario.name, kind),
+    ) as rec, Stages(f"recording {Path(path).name}", 4) as stage:
+        stage("the fixture")
+        log_verdict(rec, found)
         setting.log_world(rec, rotate=roll_deg is None)
         if roll_deg is not None:
             world.log_roll(rec, index, setting.gravity, roll_deg)
@@ -138,6 +147,7 @@ def record_sequence(path, timeline_name: str, timeline_values, outcomes, roll_de
                           cones_later=bool(ok))
         forces.log_load(rec, scenario, [r.problem.wrench_N if s else r.wrench_N
                                         for r, s in zip(results, solved)], index)
+        stage("the arms")
         if statics is not None:
             arm_log.log_sequence(rec, index, setting.bodies, statics)
         levels, texts = zip(*(
@@ -154,6 +164,7 @@ def record_sequence(path, timeline_name: str, timeline_values, outcomes, roll_de
         ])
         if not ok:
             return Path(path)
+        stage("the forces and the labels")
         n = len(setting.names)
         use = _rows(results, solved, lambda r: r.cone_use, (n,))
         scene.log_cone_colours(rec, index, setting.names, use)
@@ -164,6 +175,7 @@ def record_sequence(path, timeline_name: str, timeline_values, outcomes, roll_de
                                  _rows(results, solved, lambda r: r.normal_forces_N, (n,)),
                                  unit, setting.label_reach, _details(results, solved, statics))
         forces.log_legend(rec, scenario, scale, setting.legend_at())
+        stage("the bars, the tables and the series")
         _log_per_case(rec, line, setting, results, solved, statics)
         pressure = None if statics is None else np.array(
             [s.pressure_Pa for s, k in zip(statics, solved) if k], dtype=float)

@@ -8,7 +8,7 @@ file (in ``recordings/``)        scenario             what
                                                       iteration: Figures 8 to 11, in the viewer
 ``experiment-2t.rrd``            ``experiment-2t``    newton from the squeeze start
 ``experiment-2t-rolling.rrd``    ``experiment-2t``    the ring rolls the part 0 to 360 deg in
-                                                      5 deg steps (``angle`` timeline), newton
+                                                      5 deg steps (``angle_deg`` timeline), newton
                                                       from the squeeze start at every angle
 =============================== ==================== =========================================
 
@@ -61,20 +61,31 @@ SHIPPED = (
             screenshot_at=("iteration", 40)),
     Shipped("experiment-2t.rrd", "experiment-2t.toml"),
     Shipped("experiment-2t-rolling.rrd", "experiment-2t.toml", rolling_step_deg=5.0,
-            screenshot_at=("angle_mdeg", 135_000)),
+            screenshot_at=("angle_deg", 135)),
 )
+
+
+def angles(item: Shipped) -> np.ndarray:
+    """A rolling recording's angles [deg], 0 to 360 in its steps."""
+    return np.arange(0.0, 360.0 + 1e-9, item.rolling_step_deg)
+
+
+def outcomes(item: Shipped, scenarios_dir: Path) -> list:
+    """What one shipped recording records: its outcomes (one, or one per angle), computed."""
+    scenario = load_scenario(Path(scenarios_dir) / item.scenario)
+    if item.rolling_step_deg is not None:
+        return run_many(scenario, rolling_loads(scenario, angles(item)), method=item.method)
+    return [run(scenario, method=item.method, gravity_mps2=reference_gravity(scenario)[0])]
 
 
 def regenerate(item: Shipped, scenarios_dir: Path, out_dir: Path) -> tuple[Path, list]:
     """Write one shipped recording; returns (path, the outcomes recorded)."""
-    scenario = load_scenario(Path(scenarios_dir) / item.scenario)
+    found = outcomes(item, scenarios_dir)
     target = Path(out_dir) / item.file
     if item.rolling_step_deg is not None:
-        angles = np.arange(0.0, 360.0 + 1e-9, item.rolling_step_deg)
-        outcomes = run_many(scenario, rolling_loads(scenario, angles), method=item.method)
-        return record_sequence(target, "angle", angles, outcomes, roll_deg=angles), outcomes
-    outcome = run(scenario, method=item.method, gravity_mps2=reference_gravity(scenario)[0])
-    return record_solve(target, outcome), [outcome]
+        steps = angles(item)
+        return record_sequence(target, "angle", steps, found, roll_deg=steps), found
+    return record_solve(target, found[0]), found
 
 
 def render(items, recordings_dir: Path, figures_dir: Path) -> list[Path]:

@@ -19,9 +19,11 @@ import numpy as np
 import rerun as rr
 
 from ..errors import RecordingInputError
+from ..progress import Stages
 from . import arms as arm_log
 from . import blueprint, charts, forces, scene, series, textlog
 from .setting import Setting, gravity_note
+from .verdict import log_verdict, verdict
 from .writer import open_recording
 
 MAX_ITERATE_ROWS = 300
@@ -73,11 +75,12 @@ def _log_result(rec, setting: Setting, result, statics, scale: forces.Scale) -> 
     forces.log_iterates(rec, rr.TimeColumn("iteration", sequence=rows), problem, names,
                         history[rows], scale)
     if statics is not None:
-        charts.log_supply(rec, len(names), statics.supply_pressure_Pa)
+        charts.log_supply(rec, names, statics.supply_pressure_Pa)
         charts.log_bars(rec, "pressure", names,
                         charts.pressure_bars(statics.pressure_Pa, statics.supply_pressure_Pa))
-    charts.log_bars(rec, "normal_force", names,
-                    charts.force_bars(result.normal_forces_N, result.cone_use, unit))
+    bars = charts.force_bars(result.normal_forces_N, result.cone_use, unit)
+    charts.log_bars(rec, "normal_force", names, bars)
+    charts.log_lost(rec, "normal_force", names, max(v for v, _ in bars))
     charts.log_table(rec, charts.clamp_table(setting.scenario, result, statics))
     series.log_iterations(rec, result, names, setting.groups)
 
@@ -106,24 +109,30 @@ def record_solve(path, outcome) -> Path:
         problem = scenario.problem(wrench_N=infeasible.wrench_N)
     statics = _pose(outcome, scenario.count)
     setting = Setting(scenario, problem, outcome.arms, statics)
+    note = gravity_note(setting, outcome.gravity_mps2 if statics is not None else None)
+    found = verdict("solve", outcome, note)
     if result is None:
         kind, title = "infeasible", f"{scenario.name}: infeasible load"
-        layout = blueprint.infeasible_blueprint(setting.frame, setting.names)
+        layout = blueprint.infeasible_blueprint(setting.frame, setting.names, found.title())
     else:
         kind = f"solve {result.method}"
         title = f"{scenario.name}: {result.method} from the {result.init} start"
         scale = forces.Scale.for_forces(result.forces_N, setting.radius)  # start may be longer
         layout = blueprint.run_blueprint(
             "iteration", result.force_unit, statics is not None, setting.frame, setting.names,
-            forces.scale_text(scale, result.force_unit),
+            forces.scale_text(scale, result.force_unit), found.title(),
         )
     app = blueprint.application_id(scenario.name, kind)
-    note = gravity_note(setting, outcome.gravity_mps2 if statics is not None else None)
-    with open_recording(path, name=title, blueprint=layout, application_id=app) as rec:
+    with open_recording(path, name=f"{title}: {found.headline}", blueprint=layout,
+                        application_id=app) as rec, Stages(f"recording {Path(path).name}",
+                                                           4) as stage:
+        stage("the fixture")
+        log_verdict(rec, found)
         setting.log_world(rec)
         scene.log_fixture(rec, scenario, problem, setting.names, setting.reach,
                           None if result is None else result.cone_use)
         forces.log_load(rec, scenario, problem.wrench_N)
+        stage("the arms")
         if statics is not None:
             arm_log.log_static(rec, setting.bodies, statics)
         lines = [f"gravity: {setting.gravity_source}"] + ([note] if note else [])
@@ -137,13 +146,16 @@ def record_solve(path, outcome) -> Path:
                 *lines,
             ])
             return Path(path)
+        stage("the forces and the iterations")
         _log_result(rec, setting, result, statics, scale)
+        stage("the log")
         textlog.log_solve(rec, result, statics, extra=[note] if note else [])
         textlog.log_info(rec, scenario, [
             f"{result.method} from the {result.init} start: {result.message}",
             (
-                "arrows: optimal forces coloured by cone use (green 0 % to red 100 %), to the "
-                "scale of the legend; yellow: the iterate (iteration timeline); start forces hidden"
+                "arrows: optimal forces coloured by cone use (green 0 %, yellow 50 %, orange on "
+                "the cone), to the scale of the legend; cyan: the iterate (iteration timeline); "
+                "start forces hidden"
             ),
             textlog.pressure_note(statics),
             *lines,

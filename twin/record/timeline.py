@@ -4,7 +4,8 @@
 name given  Rerun timeline               values
 =========== ============================ =====================================
 ``time``    ``time``, duration           seconds (stored as ns)
-``angle``   ``angle_mdeg``, sequence     degrees, stored in milli-degrees (the
+``angle``   ``angle_deg``, sequence      whole degrees (``angle_mdeg``, milli-degrees,
+                                         when an angle is not a whole degree; the
                                          exact angle is in the log entries)
 other       the same name, sequence      integers (a load-case number, a step)
 =========== ============================ =====================================
@@ -70,7 +71,9 @@ def sequence_timeline(name: str, values, count: int) -> SequenceTimeline:
         ticks, stored = None, "time"
         check = v
     elif name == "angle":
-        ticks, stored = np.rint(v * 1000.0).astype(np.int64), "angle_mdeg"
+        whole = np.all(np.abs(v - np.rint(v)) < 1e-9)
+        ticks = np.rint(v if whole else v * 1000.0).astype(np.int64)
+        stored = "angle_deg" if whole else "angle_mdeg"
         check = ticks
     else:
         if not np.all(v == np.rint(v)):

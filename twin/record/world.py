@@ -24,9 +24,9 @@ import numpy as np
 import rerun as rr
 
 from ..units import STANDARD_GRAVITY_MPS2
-from . import moving, paths
+from . import colors, moving, paths
 
-GRAVITY_RGB = [120, 200, 255]
+GRAVITY_RGB = list(colors.LOAD_RGB)
 DEFAULT_GRAVITY_MPS2 = np.array([0.0, 0.0, -STANDARD_GRAVITY_MPS2])
 
 

@@ -1,0 +1,178 @@
+"""What a recording says first: its verdict, in one place for every kind of recording.
+
+Each recording opens on a text view, ``Verdict`` (entity ``verdict``, top left above the main
+3D view), so the answer is the first thing a viewer reads:
+
+=============  ==============================================================================
+solve          ``FORCES FOUND, OVER SUPPLY: clamp_3, clamp_5, clamp_7 need up to 12.26 bar``
+               (``within supply``, ``INFEASIBLE LOAD``, ``NOT CONVERGED``)
+hold           ``HELD, within supply`` / ``NOT HELD (load factor 0.67), over supply``
+roll           ``SLIPS: clamp_1 at t = 1.800 s (36.0 deg)`` / ``NO SLIP``, with the supply
+sequence       ``HELD in 73 of 73 cases, within supply`` (and the infeasible ones)
+=============  ==============================================================================
+
+"within supply" / "over supply" compare every pressure the recording draws with the supply
+(the cylinder pressures of a solve, the set pressures of a hold, the chamber pressures of a
+roll). Every recorder takes its words from :func:`verdict` and nowhere else: when the results
+grow their own verdicts (``HoldResult.verdict_text``, the roll's lost angle and reached rate),
+this module is the one place to switch to them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import rerun as rr
+
+from . import paths
+
+LEVELS = ("ok", "warn", "fail")
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The answer of a recording: a headline (short, upper-case key word first), its level
+    (``ok``, ``warn``, ``fail``) and the lines that explain it."""
+
+    headline: str
+    level: str = "ok"
+    details: tuple[str, ...] = field(default_factory=tuple)
+
+    def markdown(self) -> str:
+        mark = {"ok": "", "warn": "(!) ", "fail": "(X) "}[self.level]
+        lines = [f"## {mark}{self.headline}"] + [f"- {d}" for d in self.details]
+        return "\n".join(lines) + "\n"
+
+    def title(self, width: int = 100) -> str:
+        """The headline, clipped for a view title."""
+        return self.headline if len(self.headline) <= width else self.headline[:width - 3] + "..."
+
+
+def _worse(*levels: str) -> str:
+    return max(levels, key=LEVELS.index)
+
+
+def supply_words(pressure_Pa, supply_Pa, names) -> tuple[str, str, list[str]]:
+    """(``within supply (peak 3.87 of 6 bar)`` / ``OVER SUPPLY: clamp_3, clamp_5 need up to
+    12.26 bar of 6``, level, detail lines) of pressures (N,) against their supplies (N,) [Pa]."""
+    p = np.asarray(pressure_Pa, dtype=float)
+    s = np.broadcast_to(np.asarray(supply_Pa, dtype=float), p.shape)
+    over = [i for i in range(len(p)) if np.isfinite(p[i]) and p[i] > s[i] * (1 + 1e-9)]
+    supply = float(np.max(s)) / 1e5
+    if not over:
+        peak = float(np.nanmax(p)) / 1e5 if np.any(np.isfinite(p)) else 0.0
+        return (f"within supply (peak {peak:.2f} of {supply:.3g} bar)", "ok",
+                [f"every pressure within the {supply:.3g} bar supply (peak {peak:.2f} bar)"])
+    worst = max(over, key=lambda i: p[i])
+    clamps = ", ".join(names[i] for i in over) if len(over) <= 3 else \
+        f"{len(over)} of {len(p)} clamps"
+    return (f"OVER SUPPLY: {clamps} need{'s' if len(over) == 1 else ''} up to "
+            f"{p[worst] / 1e5:.2f} bar of {supply:.3g}"), "warn", [
+        f"{len(over)} of {len(p)} clamps need more than the {supply:.3g} bar supply (red): "
+        + ", ".join(f"{names[i]} {p[i] / 1e5:.2f} bar" for i in over)]
+
+
+def solve_verdict(outcome, gravity_note: str | None = None) -> Verdict:
+    """A solve (or an infeasible load) of :func:`twin.record.record_solve`."""
+    notes = [gravity_note] if gravity_note else []
+    if outcome.result is None:
+        return Verdict("INFEASIBLE LOAD: no clamp forces hold it", "fail",
+                       (str(outcome.infeasible), *notes))
+    r = outcome.result
+    head = "FORCES FOUND" if r.converged else "NOT CONVERGED"
+    level = "ok" if r.converged else "fail"
+    details = [f"{r.method} from the {r.init} start, {r.iterations} iterations: {r.message}"]
+    statics = outcome.statics
+    if statics is not None:
+        words, supply_level, lines = supply_words(statics.pressure_Pa,
+                                                  statics.supply_pressure_Pa, statics.names)
+        head += f", {words}"
+        level = _worse(level, supply_level)
+        details += lines
+    if notes:
+        head += GRAVITY_WORDS
+    return Verdict(head, _worse(level, "warn" if notes else "ok"), (*details, *notes))
+
+
+GRAVITY_WORDS = "; the arms felt another gravity than drawn"
+"""Added to a headline when the arm statics used another gravity than the 3D views draw."""
+
+
+def hold_verdict(result, supply_Pa, gravity_note: str | None = None) -> Verdict:
+    """A forward check (:class:`twin.forward.HoldResult`) at its set pressures."""
+    notes = [gravity_note] if gravity_note else []
+    if result.held:
+        head, level = "HELD", "ok"
+        details = [(f"the part is held at the set pressures; largest displacement at a pad "
+                   f"{1e3 * result.pad_displacement_m:.2f} mm")]
+    else:
+        head, level = "NOT HELD", "fail"
+        details = [result.message]
+        if result.load_factor is not None:
+            head += f" (load factor {result.load_factor:.3f})"
+        if result.pressure_scale_to_hold is not None:
+            details.append(f"x{result.pressure_scale_to_hold:.3f} on every pressure would hold")
+        if result.slip_mode is not None:
+            details.append(f"slip mode: pads {', '.join(result.slip_mode.pads)} slide")
+    slipping = [n for n, s in zip(result.names, result.states) if s == "slip"]
+    if slipping:
+        details.append(f"pads slipping on their cones (magenta): {', '.join(slipping)}")
+    words, supply_level, lines = supply_words(result.pressures_Pa, supply_Pa, result.names)
+    return Verdict(f"{head}, {words}" + (GRAVITY_WORDS if notes else ""),
+                   _worse(level, supply_level, "warn" if notes else "ok"),
+                   (*details, *lines, *notes))
+
+
+def roll_verdict(result, supply_Pa) -> Verdict:
+    """A closed-loop roll (:class:`twin.dynamics.RollResult`)."""
+    s = result.series
+    if result.slipped:
+        k = int(np.searchsorted(s["time_s"], result.first_slip_time_s))
+        angle = float(np.degrees(s["angle_rad"][min(k, len(s["time_s"]) - 1)]))
+        head, level = (f"SLIPS: {result.first_slip_clamp} at t = {result.first_slip_time_s:.3f} s "
+                       f"({angle:.1f} deg)"), "fail"
+    else:
+        head, level = f"NO SLIP (least margin {result.min_margin:.2f})", "ok"
+    pressure = np.nanmax(np.asarray(s["pressure_Pa"], dtype=float), axis=0)
+    words, supply_level, lines = supply_words(pressure, supply_Pa, list(result.names))
+    details = [result.lines()[0], *lines]
+    asked = getattr(result.motion, "rate_deg_per_s", None)
+    if asked is not None and result.peak_rate_deg_per_s < asked * (1 - 1e-6):
+        details.append(f"peak rate {result.peak_rate_deg_per_s:.3g} deg/s, lowered from the "
+                       f"{asked:g} deg/s asked (the turn is too short to reach it)")
+    return Verdict(f"{head}, {words}", _worse(level, supply_level), tuple(details))
+
+
+def sequence_verdict(outcomes, solved, statics, label: str) -> Verdict:
+    """A sequence of load cases (``label``: what they run over, e.g. ``"angle"``)."""
+    count, ok = len(outcomes), int(np.sum(solved))
+    names = list(outcomes[0].scenario.clamp_names)
+    head = f"HELD in {ok} of {count} cases" if ok == count else \
+        f"{count - ok} of {count} cases INFEASIBLE"
+    level = "ok" if ok == count else "fail"
+    details = [f"{count} load cases over {label}, {ok} solved"]
+    if statics:
+        pressure = np.array([s.pressure_Pa for s, k in zip(statics, solved) if k])
+        supply = statics[0].supply_pressure_Pa
+        if len(pressure):
+            peak = np.max(pressure, axis=0)
+            words, supply_level, lines = supply_words(peak, supply, names)
+            cases = int(np.sum(np.any(pressure > np.asarray(supply) * (1 + 1e-9), axis=1)))
+            head += f", {words}" + (f" (in {cases} cases)" if cases else "")
+            level = _worse(level, supply_level)
+            details += lines
+    return Verdict(head, level, tuple(details))
+
+
+def verdict(kind: str, *args, **kwargs) -> Verdict:
+    """The verdict of a recording of ``kind`` (``solve``, ``hold``, ``roll``, ``sequence``):
+    the one function every recorder calls."""
+    return {"solve": solve_verdict, "hold": hold_verdict, "roll": roll_verdict,
+            "sequence": sequence_verdict}[kind](*args, **kwargs)
+
+
+def log_verdict(rec: rr.RecordingStream, found: Verdict) -> None:
+    """Static: the verdict as markdown under ``verdict`` (the first view shows it)."""
+    rec.log(paths.VERDICT, rr.TextDocument(found.markdown(), media_type=rr.MediaType.MARKDOWN),
+            rr.AnyValues(headline=found.headline, level=found.level), static=True, strict=True)
