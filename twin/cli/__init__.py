@@ -199,11 +199,19 @@ def _quiet(args: argparse.Namespace) -> bool:
 
 
 def _run_verb(args: argparse.Namespace) -> int:
-    quiet = _quiet(args)
-    if quiet or not _is_terminal(sys.stderr) or os.environ.get("TWIN_NO_HEARTBEAT"):
-        return args.run(args)
-    with Heartbeat(f"twin {args.command}"):
-        return args.run(args)
+    before = {k: os.environ.get(k) for k in ("TWIN_QUIET", "TQDM_DISABLE")}
+    try:
+        quiet = _quiet(args)
+        if quiet or not _is_terminal(sys.stderr) or os.environ.get("TWIN_NO_HEARTBEAT"):
+            return args.run(args)
+        with Heartbeat(f"twin {args.command}"):
+            return args.run(args)
+    finally:  # main() called from Python (a test) leaves the environment as it was
+        for key, value in before.items():
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value
 
 
 def _is_terminal(stream) -> bool:

@@ -45,7 +45,7 @@ def add_parser(subparsers) -> None:
         metavar="FX,FY,FZ,MX,MY,MZ",
         help="load direction d [N, N m] instead of the scenario's w",
     )
-    p.add_argument("--json", metavar="OUT.json", help="write the result as JSON")
+    p.add_argument("--json", metavar="OUT.json", help="also write the result as JSON")
     p.set_defaults(run=run)
 
 

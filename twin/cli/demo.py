@@ -23,9 +23,10 @@ from . import EXIT_NOT_CONVERGED, EXIT_OK
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "demo", help="the paper's example end to end (forces, pressures, recording, FMU)")
-    p.add_argument("scenario", nargs="?", default="scenarios/paper-15t.toml")
+    p.add_argument("scenario", nargs="?", default="scenarios/paper-15t.toml",
+                   help="scenario TOML file")
     p.add_argument("--out", default="out/quickstart", metavar="DIR",
-                   help="JSON, recording, FMU and CSV (default out/quickstart)")
+                   help="folder of the JSON, the recording, the FMU and its CSV")
     p.add_argument("--rrd", default=None, metavar="PATH.rrd",
                    help="recording (default <out>/<scenario name>.rrd)")
     p.set_defaults(run=run)

@@ -14,14 +14,17 @@ OBJECTIVE_NAMES = ("paper", "paper-limited", "min-pressure")
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser("solve", help="optimal clamp forces and arm pressures for a scenario")
     p.add_argument("scenario", help="scenario TOML file")
-    p.add_argument("--method", choices=METHOD_NAMES, default="newton")
+    p.add_argument("--method", choices=METHOD_NAMES, default="newton",
+                   help="newton: exact, the C core; safe-flow: the paper's flow (Eq. 15) with a "
+                   "safe step (thousands of iterations); paper-flow: Eqs. 15 to 17 as printed "
+                   "(stops when a step leaves a cone)")
     p.add_argument("--init", choices=START_NAMES, default=None,
                    help="initial-value algorithm (default: closure with force closure, else cone)")
     p.add_argument("--objective", choices=OBJECTIVE_NAMES, default=None,
                    help="what to minimise (default: the scenario's [objective] kind, else paper)")
     p.add_argument("--margin", action="store_true",
                    help="also compute the disturbance margin at the supply pressure")
-    p.add_argument("--json", metavar="OUT.json", help="write the result as JSON")
+    p.add_argument("--json", metavar="OUT.json", help="also write the result as JSON")
     p.add_argument("--rrd", metavar="PATH.rrd",
                    help="also write a Rerun recording (3D fixture, iteration plots, log)")
     p.set_defaults(run=run)
