@@ -78,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
     converged = True
     with bar(total=len(items), unit="recording", desc="twin record") as progress:
         for item in items:
-            progress.set_postfix_str(item.file)
+            progress.set_postfix_str(item.file, refresh=False)
             path, outcomes = regenerate(item, scenarios, Path(args.out))
             solved = [o.result for o in outcomes if o.feasible]
             converged &= all(r.converged for r in solved)

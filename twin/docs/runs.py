@@ -45,7 +45,7 @@ class Runs:
 
     def _tell(self, what: str) -> None:
         if self._bar is not None:
-            self._bar.set_postfix_str(what[:60])
+            self._bar.set_postfix_str(what[:60], refresh=False)
             self._bar.update(1)
 
     def close(self) -> None:

@@ -259,7 +259,7 @@ def roll_blueprint(frame: Frame, names: list[str], scale: str, force_unit: str,
     normal = f"{paths.SIGNALS}/normal_force"
     plots = [
         _plot(normal, "Delivered normal force per clamp [N]",
-              contents=[f"+ {normal}/*/delivered"]),
+              contents=[f"+ /{normal}/{n}/delivered" for n in names]),
         _plot(normal, "Normal force: target (thin) and delivered [N]", legend=False),
         _plot(f"{paths.SIGNALS}/pressure", "Chamber pressure (gauge) per clamp [Pa]"),
         _plot(f"{paths.SIGNALS}/slip_margin", "Least slip margin over the pads (1 - cone use)",
