@@ -112,3 +112,13 @@ def test_no_heartbeat_when_stderr_is_not_a_terminal(root):
                            str(root / "scenarios" / "paper-15t.toml"), "--method", "safe-flow"],
                           capture_output=True, text=True, timeout=600, check=False)
     assert done.returncode == 0 and "working" not in done.stderr
+
+
+@pytest.mark.parametrize("verb, option, default", [
+    ("reproduce", "out", "out/reproduce"), ("record", "out", "out/recordings"),
+    ("demo", "out", "out/quickstart")])
+def test_outputs_go_under_out_unless_told_otherwise(verb, option, default):
+    """The verbs that write files write under the ignored out/ by default (`--out docs/` or
+    `--out recordings` rewrites the committed ones)."""
+    args = build_parser(verb).parse_args([verb])
+    assert getattr(args, option) == default

@@ -201,3 +201,10 @@ def test_the_committed_docs_quote_todays_runs(root, tmp_path):
     (difference,) = generate.compare_trees(edited, fresh)
     assert difference.committed == "12.263" and difference.fresh == "12.262"
     assert difference.where == "README.md [objectives]"
+
+
+def test_residuals_match_within_a_factor_of_ten_only_where_stated():
+    assert not compare.differences("KKT 6.4e-14", "KKT 2.1e-14", compare.RESIDUALS)
+    assert compare.differences("KKT 6.4e-14", "KKT 2.1e-12", compare.RESIDUALS)
+    assert compare.differences("KKT 6.4e-14", "KKT 2.1e-14")
+    assert compare.differences("phi 469.6046", "phi 469.6047", compare.RESIDUALS)

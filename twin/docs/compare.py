@@ -26,19 +26,38 @@ digits inside a word (``clamp_3``, ``Eq14``, ``x50``) or a version (``0.41``'s d
 
 @dataclass(frozen=True)
 class Tolerance:
-    """How far a committed number may be from a fresh one (see the module docstring)."""
+    """How far a committed number may be from a fresh one (see the module docstring).
+
+    With ``residuals``, a number printed in scientific notation with an exponent of -5 or less
+    (a residual, a gap, a spread at the rounding floor: noise by nature) matches a fresh one
+    within a factor of 10; every other number of the section keeps ``rel`` and ``units``.
+    """
 
     rel: float = 0.0
     units: float = 0.0
     why: str = "the printed value is reproduced exactly"
+    residuals: bool = False
 
     def allows(self, committed: str, fresh: str) -> bool:
         a, b = value(committed), value(fresh)
+        if self.residuals and is_residual(committed) and is_residual(fresh):
+            return a * b > 0 and 0.1 <= a / b <= 10.0 or a == b
         slack = self.rel * max(abs(a), abs(b)) + self.units * last_unit(committed)
         return abs(a - b) <= slack * (1 + 1e-9)  # 2.74 - 2.73 is 0.01 and a few bits
 
 
 EXACT = Tolerance()
+
+
+def is_residual(text: str) -> bool:
+    """Printed as ``x.ye-N`` with N >= 5."""
+    _, e, exponent = text.lower().partition("e")
+    return bool(e) and int(exponent) <= -5
+
+
+RESIDUALS = Tolerance(residuals=True, why="residuals and gaps at the rounding floor (x.ye-N, "
+                      "N >= 5) move with the last bits of the arithmetic: within a factor of 10; "
+                      "every other number exactly")
 
 
 def value(text: str) -> float:

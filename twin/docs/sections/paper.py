@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..compare import RESIDUALS
 from ..registry import document, section
 
 
-@document("docs/paper-reproduction.md", name="paper-reproduction")
+@document("docs/paper-reproduction.md", name="paper-reproduction", tolerance=RESIDUALS)
 def paper_reproduction(runs) -> str:
     """docs/paper-reproduction.md and its figures (what `twin reproduce --out docs/` writes)."""
     from ...paper.reproduce import document_text

@@ -7,19 +7,19 @@ import re
 
 import numpy as np
 
-from ..compare import Tolerance
+from ..compare import RESIDUALS, Tolerance
 from ..registry import section
 from .common import bar, kN, md_table, runs_text, sci, thousands
 
-FLOWS = Tolerance(rel=0.05, why="the flows' iteration counts move with the last bits of the "
-                  "floating point, machine to machine")
+FLOWS = Tolerance(rel=0.05, residuals=True, why="the flows' iteration counts move with the last "
+                  "bits of the floating point, machine to machine")
 
 
 def _limits(messages: list[str]) -> str:
     return ", ".join(m.split(":", 1)[0] for m in messages) or "ok"
 
 
-@section("solve-paper-15t")
+@section("solve-paper-15t", tolerance=RESIDUALS)
 def solve_paper(runs) -> str:
     """The paper example per clamp (twin solve scenarios/paper-15t.toml) and its optimum."""
     outcome = runs.outcome("paper-15t")

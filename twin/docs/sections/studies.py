@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..compare import RESIDUALS
 from ..registry import section
 from .common import bar, kN, md_table
 
@@ -184,7 +185,7 @@ def study_rolling(runs) -> str:
     )
 
 
-@section("study-friction")
+@section("study-friction", tolerance=RESIDUALS)
 def study_friction(runs) -> str:
     """docs/studies.md: the friction study's answer."""
     f = _friction(runs)
