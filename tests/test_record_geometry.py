@@ -123,10 +123,10 @@ def test_each_colour_has_one_meaning():
 
 @given(st.lists(st.floats(0.0, 3e6), min_size=1, max_size=30), st.floats(1e5, 1e6))
 def test_arms_over_the_supply_are_red_and_only_they(pressures, supply):
-    """pressure_rgb is the over-supply red exactly where p > supply."""
+    """pressure_rgb is the over-supply red exactly where p > supply (beyond SUPPLY_RTOL)."""
     p = np.asarray(pressures)
     red = np.all(colors.pressure_rgb(p, supply) == colors.OVER_SUPPLY_RGB, axis=1)
-    np.testing.assert_array_equal(red, p > supply)
+    np.testing.assert_array_equal(red, p > supply * (1 + colors.SUPPLY_RTOL))
 
 
 def test_the_cutaway_part_and_its_outline_span_the_part():

@@ -138,3 +138,19 @@ def test_the_cosim_recording_turns_the_fixture_with_the_roll(built_fmus, tmp_pat
         np.testing.assert_allclose(R, R0 @ [[1, 0, 0], [0, c, -s], [0, s, c]], atol=1e-6)
         if abs(theta) < 1e-9:  # no pitch: gravity straight down in the drawn world
             np.testing.assert_allclose(R @ down, [0, 0, -np.linalg.norm(down)], atol=1e-5)
+
+
+def test_supply_words_within_at_and_over():
+    """A pressure a few ppm above the supply (a chamber the valve has filled) is at the supply,
+    not over it; beyond SUPPLY_RTOL it is over, as the arms' red."""
+    from twin.record.colors import SUPPLY_RTOL
+    from twin.record.verdict import supply_words
+
+    names = ["clamp_1", "clamp_2", "clamp_3"]
+    words, level, _ = supply_words([2e5, 3.87e5, 1e5], 6e5, names)
+    assert (words, level) == ("within supply (peak 3.87 of 6 bar)", "ok")
+    words, level, _ = supply_words([2e5, 6e5 * (1 + 1e-6), 1e5], 6e5, names)
+    assert (words, level) == ("AT SUPPLY: clamp_2 reaches the 6 bar supply", "warn")
+    words, level, lines = supply_words([12.3e5, 6e5 * (1 + 2 * SUPPLY_RTOL), 1e5], 6e5, names)
+    assert words == "OVER SUPPLY: clamp_1, clamp_2 need up to 12.30 bar of 6" and level == "warn"
+    assert "clamp_1 12.30 bar" in lines[0]

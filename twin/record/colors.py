@@ -33,6 +33,15 @@ PRESSURE_STOPS = ((0.0, (175, 190, 210)), (0.6, (80, 130, 215)), (1.0, (40, 65, 
 
 OVER_SUPPLY_RGB = (215, 35, 35)
 """An arm whose cylinder needs more than the supply pressure: the only red."""
+SUPPLY_RTOL = 1e-4
+"""A pressure within this share of the supply is at the supply, not over it (a chamber that the
+valve has filled to the supply reads a few ppm above it after the integration)."""
+
+
+def over_supply(pressure_Pa, supply_Pa) -> np.ndarray:
+    """(N,) bool: more than the supply (beyond :data:`SUPPLY_RTOL`); NaN is not over."""
+    p = np.atleast_1d(np.asarray(pressure_Pa, dtype=float))
+    return p > np.broadcast_to(np.asarray(supply_Pa, dtype=float), p.shape) * (1 + SUPPLY_RTOL)
 
 CONE_ALPHA = 70
 """Opacity of a friction cone (0..255)."""
@@ -89,7 +98,7 @@ def pressure_rgb(pressure_Pa, supply_Pa) -> np.ndarray:
     p = np.atleast_1d(np.asarray(pressure_Pa, dtype=float))
     ratio = p / np.broadcast_to(np.asarray(supply_Pa, dtype=float), p.shape)
     rgb = _ramp(np.where(np.isfinite(ratio), ratio, 0.0), PRESSURE_STOPS)
-    rgb[~(ratio <= 1.0)] = OVER_SUPPLY_RGB
+    rgb[over_supply(p, supply_Pa) | np.isinf(ratio)] = OVER_SUPPLY_RGB
     return rgb
 
 

@@ -26,6 +26,7 @@ import numpy as np
 import rerun as rr
 
 from . import paths
+from .colors import SUPPLY_RTOL, over_supply
 
 LEVELS = ("ok", "warn", "fail")
 
@@ -54,23 +55,33 @@ def _worse(*levels: str) -> str:
 
 
 def supply_words(pressure_Pa, supply_Pa, names) -> tuple[str, str, list[str]]:
-    """(``within supply (peak 3.87 of 6 bar)`` / ``OVER SUPPLY: clamp_3, clamp_5 need up to
-    12.26 bar of 6``, level, detail lines) of pressures (N,) against their supplies (N,) [Pa]."""
+    """(``within supply (peak 3.87 of 6 bar)`` / ``AT SUPPLY: clamp_2 reaches the 6 bar supply``
+    / ``OVER SUPPLY: clamp_3, clamp_5 need up to 12.26 bar of 6``, level, detail lines) of
+    pressures (N,) against their supplies (N,) [Pa]; "at" and "over" to
+    :data:`twin.record.colors.SUPPLY_RTOL`, as the red of the arms."""
     p = np.asarray(pressure_Pa, dtype=float)
     s = np.broadcast_to(np.asarray(supply_Pa, dtype=float), p.shape)
-    over = [i for i in range(len(p)) if np.isfinite(p[i]) and p[i] > s[i] * (1 + 1e-9)]
+    over = list(np.flatnonzero(over_supply(p, s)))
+    at = [i for i in range(len(p)) if i not in over and p[i] >= s[i] * (1 - SUPPLY_RTOL)]
     supply = float(np.max(s)) / 1e5
-    if not over:
-        peak = float(np.nanmax(p)) / 1e5 if np.any(np.isfinite(p)) else 0.0
-        return (f"within supply (peak {peak:.2f} of {supply:.3g} bar)", "ok",
-                [f"every pressure within the {supply:.3g} bar supply (peak {peak:.2f} bar)"])
-    worst = max(over, key=lambda i: p[i])
-    clamps = ", ".join(names[i] for i in over) if len(over) <= 3 else \
-        f"{len(over)} of {len(p)} clamps"
-    return (f"OVER SUPPLY: {clamps} need{'s' if len(over) == 1 else ''} up to "
-            f"{p[worst] / 1e5:.2f} bar of {supply:.3g}"), "warn", [
-        f"{len(over)} of {len(p)} clamps need more than the {supply:.3g} bar supply (red): "
-        + ", ".join(f"{names[i]} {p[i] / 1e5:.2f} bar" for i in over)]
+    peak = float(np.nanmax(p)) / 1e5 if np.any(np.isfinite(p)) else 0.0
+
+    def listed(rows) -> str:
+        return ", ".join(names[i] for i in rows) if len(rows) <= 3 else \
+            f"{len(rows)} of {len(p)} clamps"
+
+    if over:
+        worst = max(over, key=lambda i: p[i])
+        return (f"OVER SUPPLY: {listed(over)} need{'s' if len(over) == 1 else ''} up to "
+                f"{p[worst] / 1e5:.2f} bar of {supply:.3g}"), "warn", [
+            f"{len(over)} of {len(p)} clamps need more than the {supply:.3g} bar supply (red): "
+            + ", ".join(f"{names[i]} {p[i] / 1e5:.2f} bar" for i in over)]
+    if at:
+        return (f"AT SUPPLY: {listed(at)} reach{'es' if len(at) == 1 else ''} the {supply:.3g} "
+                "bar supply"), "warn", [
+            f"{listed(at)} at the {supply:.3g} bar supply: no pressure left to give"]
+    return (f"within supply (peak {peak:.2f} of {supply:.3g} bar)", "ok",
+            [f"every pressure within the {supply:.3g} bar supply (peak {peak:.2f} bar)"])
 
 
 def solve_verdict(outcome, gravity_note: str | None = None) -> Verdict:
@@ -158,7 +169,7 @@ def sequence_verdict(outcomes, solved, statics, label: str) -> Verdict:
         if len(pressure):
             peak = np.max(pressure, axis=0)
             words, supply_level, lines = supply_words(peak, supply, names)
-            cases = int(np.sum(np.any(pressure > np.asarray(supply) * (1 + 1e-9), axis=1)))
+            cases = int(np.sum([np.any(over_supply(row, supply)) for row in pressure]))
             head += f", {words}" + (f" (in {cases} cases)" if cases else "")
             level = _worse(level, supply_level)
             details += lines
