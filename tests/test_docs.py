@@ -197,7 +197,8 @@ def test_the_committed_docs_quote_todays_runs(root, tmp_path):
     readme = (edited / "README.md").read_text()
     body = regions.bodies(readme)["objectives"]
     assert "| 12.262 |" in body
-    (edited / "README.md").write_text(readme.replace("| 12.262 |", "| 12.263 |", 1))
+    (edited / "README.md").write_text(regions.fill(
+        readme, {"objectives": body.replace("| 12.262 |", "| 12.263 |", 1)}))
     (difference,) = generate.compare_trees(edited, fresh)
     assert difference.committed == "12.263" and difference.fresh == "12.262"
     assert difference.where == "README.md [objectives]"
