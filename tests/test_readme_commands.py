@@ -24,7 +24,7 @@ INSTALLS = ("pip install", "apt-get", "python -m venv", ".venv/bin/python -m pyt
             "python -m pytest", "ruff ")
 REFRESHES = ("twin docs", "sh fmu/build.sh", "--save", "-o fmu/", "--out recordings",
              "--out docs")
-LONG = {"twin study studies/fastest-roll.toml": "results/fastest-roll"}
+LONG = {"twin study studies/fastest-roll.toml": "out/fastest-roll"}
 
 
 def bash_blocks(text: str) -> list[str]:

@@ -14,16 +14,31 @@ still-working line of :class:`Heartbeat`), and ``twin --version``.
 
 from __future__ import annotations
 
-import argparse
-import importlib
 import os
+import signal
 import sys
-import threading
-import time
-from typing import Self
 
 EXIT_OK, EXIT_NOT_CONVERGED, EXIT_BAD_INPUT, EXIT_INFEASIBLE = 0, 1, 2, 3
 EXIT_INTERRUPTED = 130
+
+
+def _interrupted_at_start_up(signum, frame):
+    """Ctrl-C while the program starts (before main's own handling): one line, exit 130."""
+    sys.stderr.write("twin: interrupted\n")
+    os._exit(EXIT_INTERRUPTED)
+
+
+_PROCESSES = sys.modules.get("multiprocessing")  # a study's worker imports this module too
+if (sys.argv[:1] == ["-m"] or os.path.basename(sys.argv[0] if sys.argv else "") == "twin") and (
+        _PROCESSES is None or _PROCESSES.parent_process() is None):
+    signal.signal(signal.SIGINT, _interrupted_at_start_up)  # the program, not a library user
+
+# after the handler: a Ctrl-C from here on is one line and exit 130
+import argparse
+import importlib
+import threading
+import time
+from typing import Self
 
 VERBS: dict[str, tuple[str, str]] = {
     "demo": ("demo", "the paper's example end to end (forces, pressures, recording, FMU)"),
@@ -231,9 +246,14 @@ def main(argv: list[str] | None = None) -> int:
     from ..errors import InfeasibleLoad, OutputError, ScenarioError, TwinError
 
     argv = sys.argv[1:] if argv is None else argv
+    if signal.getsignal(signal.SIGINT) is _interrupted_at_start_up:
+        signal.signal(signal.SIGINT, signal.default_int_handler)  # KeyboardInterrupt from here
     try:
         verb = _verb(argv)
         args = build_parser(verb if verb in VERBS else None).parse_args(argv)
+        from ..io import plan_outputs
+
+        plan_outputs(args)  # every output validated before anything is written
         return _run_verb(args)
     except ScenarioError as exc:
         print(f"twin: bad input: {exc}", file=sys.stderr)

@@ -33,6 +33,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--out", default="out/reproduce", metavar="DIR",
                    help="folder of paper-reproduction.md and figures/*.png; `--out docs/` "
                    "rewrites the committed ones (as `twin docs` does)")
+    p.add_argument("--figures-dir", metavar="DIR",
+                   help="folder of the PNG figures (default: <out>/figures)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
 
@@ -52,6 +54,7 @@ def run(args: argparse.Namespace) -> int:
         scenario,
         experiment,
         out=args.out,
+        figures_dir=args.figures_dir,
         progress=not args.no_progress,
         command=command,
     )
@@ -72,6 +75,6 @@ def run(args: argparse.Namespace) -> int:
             + ", ".join(f"{label} {100 * c.factor:.1f} %" for label, c in h.items())
         )
     print(f"wrote {result.document} and {len(result.figures)} figures in "
-          f"{Path(args.out) / 'figures'}")
+          f"{args.figures_dir or Path(args.out) / 'figures'}")
     converged = all(r.result.converged for (s, m), r in example.runs.items() if m != "paper-flow")
     return EXIT_OK if converged else EXIT_NOT_CONVERGED

@@ -98,6 +98,7 @@ def reproduce(
     table_safe_flow: bool = True,
     starts=STARTS,
     timings="benchmarks",
+    figures_dir: str | Path | None = None,
 ) -> Reproduction:
     """Run everything and write the document and figures.
 
@@ -114,6 +115,7 @@ def reproduce(
         timings: The benchmarks' saved figures the document quotes for the flows' times
             (a :class:`twin.docs.timings.Timings`; ``"benchmarks"`` reads
             ``benchmarks/figures.json``; None quotes no time).
+        figures_dir: Folder of the PNG figures (default ``out/figures``).
     """
     example = compare_starts(
         scenario, starts=starts, progress=progress, table_safe_flow=table_safe_flow
@@ -125,7 +127,8 @@ def reproduce(
     result = Reproduction(example, checks, half, comparison)
     if out is None:
         return result
-    text = document_text(result, Path(out) / "figures", Path(out), command, timings)
+    figures = Path(out) / "figures" if figures_dir is None else Path(figures_dir)
+    text = document_text(result, figures, Path(out), command, timings)
     result.document = atomic_write_text(Path(out) / DOCUMENT, text)
     return result
 

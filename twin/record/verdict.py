@@ -110,22 +110,28 @@ GRAVITY_WORDS = "; the arms felt another gravity than drawn"
 """Added to a headline when the arm statics used another gravity than the 3D views draw."""
 
 
+HOLD_LEVELS = {"held": "ok", "moved": "warn", "end_stop": "warn", "indeterminate": "warn",
+               "not_held": "fail"}
+"""The level of each forward verdict (:attr:`twin.forward.HoldResult.verdict`)."""
+
+
 def hold_verdict(result, supply_Pa, gravity_note: str | None = None) -> Verdict:
-    """A forward check (:class:`twin.forward.HoldResult`) at its set pressures."""
+    """A forward check (:class:`twin.forward.HoldResult`) at its set pressures: its own verdict
+    (``HoldResult.label`` and ``verdict_text``: held, moved, at an end stop, indeterminate, not
+    held) and the set pressures against the supply."""
     notes = [gravity_note] if gravity_note else []
-    if result.held:
-        head, level = "HELD", "ok"
-        details = [(f"the part is held at the set pressures; largest displacement at a pad "
-                   f"{1e3 * result.pad_displacement_m:.2f} mm")]
-    else:
-        head, level = "NOT HELD", "fail"
-        details = [result.message]
-        if result.load_factor is not None:
-            head += f" (load factor {result.load_factor:.3f})"
-        if result.pressure_scale_to_hold is not None:
-            details.append(f"x{result.pressure_scale_to_hold:.3f} on every pressure would hold")
-        if result.slip_mode is not None:
-            details.append(f"slip mode: pads {', '.join(result.slip_mode.pads)} slide")
+    verdict_name = getattr(result, "verdict", "held" if result.held else "not_held")
+    head = getattr(result, "label", "HELD" if result.held else "NOT HELD")
+    level = HOLD_LEVELS.get(verdict_name, "warn")
+    details = [getattr(result, "verdict_text", result.message)]
+    if verdict_name == "held":
+        details.append(f"largest displacement at a pad {1e3 * result.pad_displacement_m:.2f} mm")
+    if not result.held and result.load_factor is not None:
+        head += f" (load factor {result.load_factor:.3f})"
+    if result.pressure_scale_to_hold is not None:
+        details.append(f"x{result.pressure_scale_to_hold:.3f} on every pressure would hold")
+    if result.slip_mode is not None:
+        details.append(f"slip mode: pads {', '.join(result.slip_mode.pads)} slide")
     slipping = [n for n, s in zip(result.names, result.states) if s == "slip"]
     if slipping:
         details.append(f"pads slipping on their cones (magenta): {', '.join(slipping)}")
@@ -136,23 +142,19 @@ def hold_verdict(result, supply_Pa, gravity_note: str | None = None) -> Verdict:
 
 
 def roll_verdict(result, supply_Pa) -> Verdict:
-    """A closed-loop roll (:class:`twin.dynamics.RollResult`)."""
-    s = result.series
+    """A closed-loop roll (:class:`twin.dynamics.RollResult`): its own verdict (slips where and
+    when, the angle at which the part is lost), the chamber pressures against the supply, and
+    each rate or acceleration that was lowered."""
     if result.slipped:
-        k = int(np.searchsorted(s["time_s"], result.first_slip_time_s))
-        angle = float(np.degrees(s["angle_rad"][min(k, len(s["time_s"]) - 1)]))
-        head, level = (f"SLIPS: {result.first_slip_clamp} at t = {result.first_slip_time_s:.3f} s "
-                       f"({angle:.1f} deg)"), "fail"
+        head, level = result.verdict_text(), "fail"
     else:
         head, level = f"NO SLIP (least margin {result.min_margin:.2f})", "ok"
-    pressure = np.nanmax(np.asarray(s["pressure_Pa"], dtype=float), axis=0)
+    pressure = np.nanmax(np.asarray(result.series["pressure_Pa"], dtype=float), axis=0)
     words, supply_level, lines = supply_words(pressure, supply_Pa, list(result.names))
-    details = [result.lines()[0], *lines]
-    asked = getattr(result.motion, "rate_deg_per_s", None)
-    if asked is not None and result.peak_rate_deg_per_s < asked * (1 - 1e-6):
-        details.append(f"peak rate {result.peak_rate_deg_per_s:.3g} deg/s, lowered from the "
-                       f"{asked:g} deg/s asked (the turn is too short to reach it)")
-    return Verdict(f"{head}, {words}", _worse(level, supply_level), tuple(details))
+    lowered = list(getattr(result, "lowered", ()))
+    details = [result.lines()[0], *lines, *lowered]
+    return Verdict(f"{head}, {words}", _worse(level, supply_level, "warn" if lowered else "ok"),
+                   tuple(details))
 
 
 def sequence_verdict(outcomes, solved, statics, label: str) -> Verdict:
