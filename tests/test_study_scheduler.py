@@ -18,10 +18,15 @@ from twin.cli import main
 STUDY = "studies/tolerance.toml"
 
 
+class _Silent(http.server.BaseHTTPRequestHandler):
+    def log_message(self, *args) -> None:  # the test's output stays clean
+        pass
+
+
 @pytest.fixture
 def http_port():
     """An HTTP server on a free local port: it answers, but not as a Dask scheduler."""
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), http.server.BaseHTTPRequestHandler)
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), _Silent)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
     yield server.server_address[1]

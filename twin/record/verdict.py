@@ -124,8 +124,6 @@ def hold_verdict(result, supply_Pa, gravity_note: str | None = None) -> Verdict:
     head = getattr(result, "label", "HELD" if result.held else "NOT HELD")
     level = HOLD_LEVELS.get(verdict_name, "warn")
     details = [getattr(result, "verdict_text", result.message)]
-    if verdict_name == "held":
-        details.append(f"largest displacement at a pad {1e3 * result.pad_displacement_m:.2f} mm")
     if not result.held and result.load_factor is not None:
         head += f" (load factor {result.load_factor:.3f})"
     if result.pressure_scale_to_hold is not None:

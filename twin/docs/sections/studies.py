@@ -107,11 +107,26 @@ def _supply(runs) -> list[dict]:
 def _common(runs) -> dict:
     _, s = runs.study("common-pressure")
     rows = s["common_pressure"]
-    above = [r["common_pressure_Pa"] / r["optimizer_peak_pressure_Pa"] - 1 for r in rows]
-    air = [r["common_pressure_Pa"] / r["optimizer_mean_pressure_Pa"] for r in rows]
-    masses = [r["part.mass_kg"] / 1e3 for r in rows]
-    return {"above": (min(above), max(above)), "air": (min(air), max(air)),
-            "masses": (min(masses), max(masses)), "rows": rows}
+    held = [r for r in rows if r["common_pressure_Pa"] is not None]
+    above = [r["common_pressure_Pa"] / r["optimizer_peak_pressure_Pa"] - 1 for r in held]
+    air = [r["common_pressure_Pa"] / r["optimizer_mean_pressure_Pa"] for r in held]
+    masses = [r["part.mass_kg"] / 1e3 for r in held]
+    never = [r["part.mass_kg"] / 1e3 for r in rows if r["common_pressure_Pa"] is None]
+    return {"above": (min(above), max(above)) if held else None,
+            "air": (min(air), max(air)) if held else None,
+            "masses": (min(masses), max(masses)) if held else None,
+            "never": min(never) if never else None, "rows": rows}
+
+
+def _common_answer(com: dict) -> str:
+    parts = []
+    if com["masses"] is not None:
+        parts.append(f"{_range(com['masses'], 'g')} t: "
+                     f"{_range(tuple(100 * a for a in com['above']), '.0f')} % above the "
+                     f"optimizer's peak, {_range(com['air'], '.1f')} x its mean air")
+    if com["never"] is not None:
+        parts.append(f"from {com['never']:g} t on no common pressure holds (the part moves)")
+    return "; ".join(parts)
 
 
 def _range(pair, spec: str) -> str:
@@ -156,9 +171,7 @@ def studies_table(runs) -> str:
         PENDING_ROWS[0],
         ["common-pressure", ("one pressure on every clamp (shop practice) against the "
          "optimizer's distribution"),
-         (f"{com['masses'][0]:g} to {com['masses'][1]:g} t: "
-         f"{_range(tuple(100 * a for a in com['above']), '.0f')} % above the optimizer's peak, "
-         f"{_range(com['air'], '.1f')} x its mean air")],
+         _common_answer(com)],
         PENDING_ROWS[1],
     ]
     lines = ["| study | question | answer (2 t part unless said, default arms, 6 bar supply) |",
