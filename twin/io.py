@@ -575,7 +575,7 @@ _OUTPUT_OPTIONS = {
     "output": ("-o", "file", ()),
 }
 _PER_VERB = {
-    "reproduce": {"out": ("--out", "file", ()), "figures_dir": ("--figures-dir", "folder", ())},
+    "reproduce": {"figures_dir": ("--figures-dir", "folder", ())},
     "record": {"screenshots": ("--screenshots", "folder", ())},
     "fmu cross-check": {"output": ("-o", "folder", ())},
 }
