@@ -120,6 +120,8 @@ class Clamp(_Table):
     name: str | None = Field(None, description="Name (default clamp_<number>)")
     radius_deviation_m: Length = Field(0.0, description="Local radius deviation at this clamp [m]")
     arm: dict[str, Any] = Field(default_factory=dict, description="Arm parameters for this clamp")
+    group: str | None = Field(None, description="Regulator group: clamps of a group share one "
+                              "pressure (twin.setpoints)")
 
 
 class Fixture(_Table):
@@ -198,6 +200,10 @@ class Scenario(_Table):
     )
     pneumatics: dict[str, Any] = Field(
         default_factory=dict, description="Valves, chambers, controller (twin.dynamics validates)"
+    )
+    hold: dict[str, Any] = Field(
+        default_factory=dict, description="What the pressure setpoints hold (twin.setpoints "
+        "validates it)"
     )
 
     @model_validator(mode="after")
