@@ -101,8 +101,9 @@ class PneumaticOptions(_Table):
     squeeze_Pa: NonNegative = Field(
         0.0, description="Pressure added to every clamp's target (a balanced clamping reserve) "
         "[Pa]; its normal force is added to the normal-force targets")
-    objective: Literal["paper", "paper-limited", "min-pressure"] | None = Field(
-        None, description="The re-solved optimizer's objective (default the scenario's)")
+    objective: Literal["paper", "paper-limited", "min-pressure", "hold"] | None = Field(
+        None, description="The re-solved optimizer's objective (default the scenario's); "
+        "hold: the hold setpoints (twin.setpoints) as the feedforward, nothing re-solved")
     slip_tolerance_m: Positive = Field(
         1e-4, description="A pad counts as slipping once it has slid this far during the roll")
 

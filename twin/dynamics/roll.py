@@ -149,7 +149,8 @@ class RollSetup:
     samples: np.ndarray
 
 
-def prepare_roll(scenario, *, motion=None, pneumatics=None, arms=None) -> RollSetup:
+def prepare_roll(scenario, *, motion=None, pneumatics=None, arms=None,
+                 feedforward=None) -> RollSetup:
     """Everything :func:`roll` integrates (same arguments): options, profile, the re-solved
     targets, the forward twin at rest and its stick model, the closed loop and its state."""
     mo = motion_options(scenario, **(motion or {}))
@@ -161,7 +162,14 @@ def prepare_roll(scenario, *, motion=None, pneumatics=None, arms=None) -> RollSe
     theta, omega, alpha = profile(times)
     w, gamma = scenario_roll_wrench(scenario, mo, theta, omega, alpha)
     objective = po.objective or scenario.objective.kind
-    targets = dynamic_targets(scenario, arms, times, w, gamma, objective, po.target_scale)
+    if feedforward is None and objective == "hold":  # the hold setpoints (twin.setpoints)
+        from ..setpoints.feedforward import roll_feedforward
+
+        feedforward = roll_feedforward(scenario, arms, motion=motion)
+    if feedforward is not None:  # setpoints from elsewhere: (times, theta, w, gamma) -> Targets
+        targets = feedforward(times, theta, w, gamma)
+    else:
+        targets = dynamic_targets(scenario, arms, times, w, gamma, objective, po.target_scale)
 
     # the fixture at rest at the first targets' pressures: the forward twin, then its stick model
     rows = arms.arrays
@@ -187,7 +195,7 @@ def prepare_roll(scenario, *, motion=None, pneumatics=None, arms=None) -> RollSe
 
 
 def roll(scenario, *, motion=None, pneumatics=None, arms=None, progress: bool = False,
-         rtol: float = 1e-4) -> RollResult:
+         rtol: float = 1e-4, feedforward=None) -> RollResult:
     """Simulate the closed-loop roll of the scenario's part.
 
     Args:
@@ -198,13 +206,18 @@ def roll(scenario, *, motion=None, pneumatics=None, arms=None, progress: bool = 
         arms: A FixtureArms to reuse.
         progress: Show a progress bar over simulated seconds.
         rtol: Relative tolerance of the integrator.
+        feedforward: ``(times_s, theta_rad, wrench_N, gravity_mps2) -> Targets``: the
+            controller's setpoints from elsewhere (e.g.
+            :func:`twin.setpoints.feedforward.roll_feedforward`) instead of the re-solved
+            optimizer; ``[pneumatics] objective = "hold"`` takes the hold setpoints.
 
     Raises:
         ScenarioError: a bad [motion]/[pneumatics] field, no gravity, no mass.
         InfeasibleLoad: the optimizer finds no force for the dynamic load at some instant.
     """
     t0 = time.perf_counter()
-    r = prepare_roll(scenario, motion=motion, pneumatics=pneumatics, arms=arms)
+    r = prepare_roll(scenario, motion=motion, pneumatics=pneumatics, arms=arms,
+                     feedforward=feedforward)
     out, nfev = _integrate(r.loop, r.y0, r.samples, r.po, r.fx, r.rest, r.profile, scenario,
                            r.mo, r.fopts, rtol, progress)
     return RollResult.build(scenario, r.mo, r.po, out, r.rest, nfev, r.profile,

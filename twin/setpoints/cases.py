@@ -21,6 +21,9 @@ friction coefficient. The cases are
   tightest at the least mu: the lower end of ``mu_range`` is the binding one, and the only one
   used.
 
+With ``[hold] robust = false`` only the nominal part and ``fixture.mu`` are held (the friction
+safety is then the only margin; the ranges serve the Monte Carlo).
+
 The regulator error is not a case: the program makes every constraint hold for every
 pressure error in the box (:mod:`.program`).
 
@@ -108,8 +111,11 @@ def profile_peaks(profile) -> tuple[float, float]:
     return float(np.abs(omega).max()), float(np.abs(alpha).max())
 
 
-def _part_vertices(spec) -> list[tuple[float, np.ndarray, str]]:
-    """(mass, centre of mass, label) at the box's vertices (the nominal part when no range)."""
+def _part_vertices(spec, nominal_mass) -> list[tuple[float, np.ndarray, str]]:
+    """(mass, centre of mass, label) at the box's vertices (the nominal part when there is no
+    range, or the design is not robust)."""
+    if not spec.robust:
+        return [(nominal_mass, spec.com_m, "")]
     lo, hi = spec.mass_range_kg
     masses = sorted({lo, hi})
     offsets = [sorted({-b, b}) for b in spec.com_box_m]
@@ -135,23 +141,26 @@ def _merge(wrenches: list[np.ndarray], labels: list[str], scale: float):
     return kept_w, kept_l
 
 
-def hold_cases(scenario, spec, motion=None) -> CaseSet:
+def hold_cases(scenario, spec, motion=None, arm_gravity_mps2=None) -> CaseSet:
     """The cases of a scenario's ``[hold]`` (``spec``: :func:`.options.hold_spec`).
 
     Args:
         scenario: The scenario.
         spec: Its resolved ``[hold]``.
         motion: Overrides of ``[motion]`` (e.g. ``{"rate_deg_per_s": 10}``), for the roll.
+        arm_gravity_mps2: The arms' gravity when the scenario has none (the arms' default,
+            :attr:`twin.arm.FixtureArms.default_gravity_mps2`), (3,) [m/s^2].
     """
-    mu = float(spec.mu_range[0])
+    mu = float(spec.design_mu)
     g0 = scenario.load.gravity_mps2
     load = np.asarray(scenario.load.wrench, dtype=float)
     scale = max(float(np.linalg.norm(scenario.wrench_N[:3])), 1.0)
     names, kinds, wrenches, gravity, touch_gravity, angles = [], [], [], [], [], []
     if g0 is None:  # the load is given as w: no weight, no roll
-        zero = np.zeros((1, 3))
-        return CaseSet(("static",), ("static",), scenario.wrench_N[None].copy(), zero, zero,
-                       np.array([np.nan]), mu)
+        arm_g = np.zeros((1, 3)) if arm_gravity_mps2 is None else np.reshape(
+            np.asarray(arm_gravity_mps2, dtype=float), (1, 3))
+        return CaseSet(("static",), ("static",), scenario.wrench_N[None].copy(), arm_g,
+                       arm_g.copy(), np.array([np.nan]), mu)
 
     from ..dynamics.options import motion_options
     from ..dynamics.profile import profile_from_options
@@ -160,7 +169,7 @@ def hold_cases(scenario, spec, motion=None) -> CaseSet:
     mo = motion_options(scenario, **(motion or {}))
     inertia0 = inertia_tensor(scenario, mo)
     m0 = scenario.part.mass_kg
-    vertices = _part_vertices(spec)
+    vertices = _part_vertices(spec, m0)
 
     def cases_at(thetas_deg, touch_deg, kind, omega, alpha):
         th = np.radians(np.asarray(thetas_deg, dtype=float))

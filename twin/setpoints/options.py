@@ -6,7 +6,7 @@ friction_safety = 1.25              # every pad at most 1 / 1.25 = 80 % of its f
 position_tolerance_m = 0.002        # largest pad displacement (default: [forward]'s, else 2 mm)
 min_pressure_Pa = 5.0e4             # the least pressure a regulator sets (0.5 bar)
 supply_pressure_Pa = 6.0e5          # default: each arm's supply_pressure_Pa
-roll = true                         # the roll's cases (default: when the part has a weight)
+roll = true                         # the roll's cases (default: with a [motion] table)
 roll_step_deg = 5.0                 # gravity every 5 deg over [motion]'s turn
 mu_range = [0.32, 0.48]             # default [fixture.mu, fixture.mu]; the lower end binds
 mass_range_kg = [1900.0, 2100.0]    # default [part.mass_kg, part.mass_kg]
@@ -14,13 +14,16 @@ center_of_mass_box_m = [0.0, 0.01, 0.01]   # half-widths about part.center_of_ma
 regulator_error_Pa = 5.0e3          # each pressure may be off by this, either way
 angle_error_deg = 0.2               # Monte Carlo only: each clamp's angle error
 distribution = "uniform"            # Monte Carlo: "uniform" over the ranges, or "normal"
+robust = true                       # design for every vertex of the ranges (false: nominal)
 ```
 
-The ranges are the cases the setpoints are designed for (:mod:`.cases`) and the ranges the
-Monte Carlo samples (:mod:`.montecarlo`). ``distribution = "normal"`` draws each quantity with
-its range's centre as the mean and a third of its half-width as the standard deviation (the
-range is +-3 sigma), not truncated. An unknown key, a non-finite or out-of-range value, or a
-range whose ends are swapped raises :class:`~twin.errors.ScenarioError` naming ``hold.<key>``.
+The ranges are the cases the setpoints are designed for (:mod:`.cases`; with
+``robust = false`` only the nominal part, mu and pressures, the friction safety being the
+margin) and the ranges the Monte Carlo samples (:mod:`.montecarlo`).
+``distribution = "normal"`` draws each quantity with its range's centre as the mean and a
+third of its half-width as the standard deviation (the range is +-3 sigma), not truncated.
+An unknown key, a non-finite or out-of-range value, or a range whose ends are swapped raises
+:class:`~twin.errors.ScenarioError` naming ``hold.<key>``.
 """
 
 from __future__ import annotations
@@ -64,7 +67,8 @@ class HoldOptions(BaseModel):
     supply_pressure_Pa: Positive | None = Field(
         None, description="Supply, gauge [Pa]; default each arm's supply_pressure_Pa")
     roll: bool | None = Field(
-        None, description="Hold the roll's cases ([motion]); default: when the part has a weight")
+        None, description="Hold the roll's cases ([motion]); default: when the scenario has a "
+        "[motion] table (and a weight)")
     roll_step_deg: Annotated[float, Field(strict=True, gt=0, le=90, allow_inf_nan=False)] = Field(
         5.0, description="Roll angles sampled every roll_step_deg [deg]")
     mu_range: tuple[Positive, Positive] | None = Field(
@@ -81,6 +85,9 @@ class HoldOptions(BaseModel):
     distribution: Literal["uniform", "normal"] = Field(
         "uniform", description="Monte Carlo: uniform over the ranges, or normal (range = +-3 "
         "sigma)")
+    robust: bool = Field(
+        True, description="Design for every vertex of the ranges and every regulator error; "
+        "false: for the nominal part, mu and pressures (the ranges then serve the Monte Carlo)")
 
     _mu_order = field_validator("mu_range")(lambda v: _ordered(v))
     _mass_order = field_validator("mass_range_kg")(lambda v: _ordered(v))
@@ -97,10 +104,12 @@ class HoldSpec:
         min_pressure_Pa: Least set pressure [Pa].
         supply_Pa: Each clamp's supply, gauge (N,) [Pa].
         roll: The roll's cases are held.
+        robust: The design holds the ranges' vertices and the regulator error.
         mu_range: (low, high); the low end is the binding one.
         mass_range_kg: (low, high), or None without a mass.
         com_m: The nominal centre of mass (3,) [m]; com_box_m its half-widths (3,) [m].
         regulator_error_Pa, angle_error_deg, distribution: As in the table.
+        nominal_mu: The scenario's ``fixture.mu``.
     """
 
     options: HoldOptions
@@ -109,6 +118,7 @@ class HoldSpec:
     min_pressure_Pa: float
     supply_Pa: np.ndarray
     roll: bool
+    robust: bool
     mu_range: tuple[float, float]
     mass_range_kg: tuple[float, float] | None
     com_m: np.ndarray
@@ -116,11 +126,23 @@ class HoldSpec:
     regulator_error_Pa: float
     angle_error_deg: float
     distribution: str
+    nominal_mu: float
 
     @property
     def cone_bound(self) -> float:
         """1 / friction_safety: the largest cone use allowed [-]."""
         return 1.0 / self.friction_safety
+
+    @property
+    def design_mu(self) -> float:
+        """The mu the design checks the cones at: the range's low end (robust), else the
+        scenario's ``fixture.mu``."""
+        return self.mu_range[0] if self.robust else self.nominal_mu
+
+    @property
+    def design_error_Pa(self) -> float:
+        """The regulator error the design holds (0 unless robust)."""
+        return self.regulator_error_Pa if self.robust else 0.0
 
 
 def hold_options(scenario, **overrides) -> HoldOptions:
@@ -157,12 +179,13 @@ def hold_spec(scenario, arms, **overrides) -> HoldSpec:
     return HoldSpec(
         options=o, friction_safety=o.friction_safety, position_tolerance_m=float(tolerance),
         min_pressure_Pa=o.min_pressure_Pa, supply_Pa=supply,
-        roll=weighted if o.roll is None else o.roll,
+        roll=(weighted and bool(scenario.motion)) if o.roll is None else o.roll,
+        robust=o.robust,
         mu_range=tuple(o.mu_range) if o.mu_range is not None else (mu, mu),
         mass_range_kg=(tuple(o.mass_range_kg) if o.mass_range_kg is not None
                        else (None if mass is None else (mass, mass))),
         com_m=np.asarray(scenario.part.center_of_mass_m, dtype=float),
         com_box_m=np.asarray(o.center_of_mass_box_m, dtype=float),
         regulator_error_Pa=o.regulator_error_Pa, angle_error_deg=o.angle_error_deg,
-        distribution=o.distribution,
+        distribution=o.distribution, nominal_mu=mu,
     )

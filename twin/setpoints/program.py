@@ -335,7 +335,7 @@ cone bound or of the tolerance) start in the working set."""
 
 
 def solve_working(rows: Rows, layout: Layout, bounds: Bounds, x0: np.ndarray,
-                  peak_bound=None, keep=None) -> tuple[Answer, np.ndarray]:
+                  peak_bound=None, keep=None, trust=None) -> tuple[Answer, np.ndarray]:
     """:func:`solve_stage` by a working set: the cones near their bound at x0 (and ``keep``),
     then every cone the answer violates added until none is (the answer of the full program:
     optimal for a relaxation and feasible for all its cones). Returns (answer, the working
@@ -347,14 +347,13 @@ def solve_working(rows: Rows, layout: Layout, bounds: Bounds, x0: np.ndarray,
     if not work.any():
         work[np.argmin(slack)] = True
     while True:
-        answer = solve_stage(rows.subset(work), layout, bounds, peak_bound=peak_bound)
+        answer = solve_stage(rows.subset(work), layout, bounds, trust=trust,
+                             peak_bound=peak_bound)
         if answer.x is None:
             return answer, work
-        x = answer.x if peak_bound is not None else np.append(answer.x, answer.peak)
         violated = (rows.slack(answer.x) < -1e-9) & ~work
         if not violated.any():
             duals = np.zeros(len(rows.offsets))
             duals[np.flatnonzero(work)] = answer.duals
-            del x
             return Answer(answer.x, answer.peak, answer.status, duals), work
         work |= violated

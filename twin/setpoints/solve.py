@@ -111,7 +111,7 @@ def setup(scenario, *, arms=None, schedule: bool = False, motion=None, fixture=N
 
     arms = arms or FixtureArms.from_scenario(scenario)
     spec = hold_spec(scenario, arms, **overrides)
-    cases = hold_cases(scenario, spec, motion)
+    cases = hold_cases(scenario, spec, motion, arms.default_gravity_mps2)
     fopts = forward_options(scenario)
     fx = fixture if fixture is not None else base_fixture(scenario, arms, fopts)
     group_of_clamp, group_names = clamp_groups(scenario)
@@ -184,21 +184,29 @@ def _start(s: Setup) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Programmed:
-    """The program's answer on one model: x [bar], tau* [bar], binding block or None."""
+    """The program's answer on one model: x [bar], tau* [bar], binding block or None, and
+    whether the trust region bounds the answer."""
 
     x: np.ndarray | None
     peak: float | None
     binding: tuple | None
     status: str
+    at_trust: bool = False
 
 
-def program(s: Setup, model: LinearStick, x0, capped: bool, position: bool = True) -> Programmed:
+def program(s: Setup, model: LinearStick, x0, capped: bool, position: bool = True,
+            trust: float | None = None) -> Programmed:
     """Stage 1 (least peak, no supply bound), then stage 2 (least total within the supply, or
-    within the least peak when the supply cannot hold)."""
+    within the least peak when the supply cannot hold), both within ``trust`` [bar] of x0 (a
+    box; None: none). A program infeasible within the box is tried without it."""
     rows = constraint_rows(model, s.layout, s.kappa,
                            s.spec.position_tolerance_m if position else None,
-                           s.spec.regulator_error_Pa)
-    first, work = solve_working(rows, s.layout, Bounds(s.lower_bar, None), x0)
+                           s.spec.design_error_Pa)
+    box = None if trust is None else (x0, trust)
+    first, work = solve_working(rows, s.layout, Bounds(s.lower_bar, None), x0, trust=box)
+    if first.x is None and box is not None:
+        box = None
+        first, work = solve_working(rows, s.layout, Bounds(s.lower_bar, None), x0)
     if first.x is None:
         return Programmed(None, None, None, first.status)
     binding = rows.blocks[int(np.argmax(first.duals))] if first.duals is not None else None
@@ -207,28 +215,38 @@ def program(s: Setup, model: LinearStick, x0, capped: bool, position: bool = Tru
     upper = s.supply_bar if (capped and within) else None
     second, _ = solve_working(rows, s.layout, Bounds(s.lower_bar, upper), first.x,
                               peak_bound=max(tau, s.lower_bar.max()) * (1.0 + PEAK_RTOL),
-                              keep=work)
+                              keep=work, trust=box)
     x = second.x if second.x is not None else first.x
-    return Programmed(x, tau, binding, second.status)
+    at_trust = box is not None and bool(np.any(np.abs(x - x0) >= trust * (1 - 1e-6)))
+    return Programmed(x, tau, binding, second.status, at_trust)
+
+
+TRUST_BAR = 2.0
+"""The first trust region's half-width [bar]: each round's pressures within this of the last
+round's (doubled while the answer sits on it)."""
 
 
 def iterate(s: Setup, x0=None, position: bool = True, fixture=None):
     """Re-linearise until the linear model and the nonlinear twin agree at the answer.
 
     Returns (x [bar], states there, the last model, tau* [bar], binding block, agreement,
-    rounds), or (None, the last iterate, status) when the program is infeasible.
+    rounds, stacked cases), or (None, the last iterate, status) when the program is
+    infeasible.
     """
     x = _start(s) if x0 is None else np.asarray(x0, dtype=float)
     it = linearise_at(s, x, fixture=fixture)
+    trust = TRUST_BAR
     for rounds in range(1, MAX_ROUNDS + 1):
-        answer = program(s, it.model, it.x, capped=True, position=position)
+        answer = program(s, it.model, it.x, capped=True, position=position, trust=trust)
         if answer.x is None:
             return None, it, answer.status
         st, states = evaluate(s, answer.x, it.states, fixture)
         agree = agreement(s, it.model, answer.x, states)
-        if agree <= AGREEMENT:
+        if agree <= AGREEMENT and not answer.at_trust:
             return (answer.x, states, it.model, answer.peak, answer.binding, agree, rounds,
                     st)
+        if answer.at_trust:
+            trust *= 2.0
         p_now, p_touch = s.layout.pressures(answer.x)
         it = Iterate(answer.x, states, linear_stick(st, states, p_now, p_touch), st)
     raise SolverError(f"the setpoints did not settle in {MAX_ROUNDS} re-linearisations (the "
@@ -321,12 +339,20 @@ def solve_setpoints(scenario, *, schedule: bool = False, motion=None, arms=None,
 
 # --- when no pressures hold -------------------------------------------------------------
 
-def least_displacement(s: Setup, it: Iterate, fixture=None, rounds: int = COMPLIANCE_ROUNDS):
-    """The least largest pad displacement over the pressures (no supply bound), every pad
-    sticking at the friction safety: (delta* [m], x [bar], case index).
+def rated_bar(s: Setup) -> np.ndarray:
+    """Each variable's cylinder rating (its group's least ``rated_pressure_Pa``) [bar]."""
+    rated = np.full(len(s.group_names), np.inf)
+    np.minimum.at(rated, s.group_of_clamp,
+                  np.array([p.rated_pressure_Pa for p in s.arms.parameters]) / BAR)
+    return np.tile(rated, s.layout.variables // len(s.group_names))
+
+
+def least_displacement(s: Setup, it: Iterate, fixture=None, rounds: int = MAX_ROUNDS):
+    """The least largest pad displacement over the pressures up to the cylinders' rating,
+    every pad sticking at the friction safety: (delta* [m], x [bar], case index).
 
     The program: min delta s.t. the friction rows and |B_i d_c| <= delta for every case and
-    pad, re-linearised ``rounds`` times at its answer.
+    pad, re-linearised at its answer (within a trust region) until the answer settles.
     """
     import clarabel
     import scipy.sparse as sp
@@ -334,30 +360,39 @@ def least_displacement(s: Setup, it: Iterate, fixture=None, rounds: int = COMPLI
     from ..feasibility import solve_cone_program
 
     ref = max(float(np.abs(it.states.d[:, :3]).max()), 1e-4)
-    x, case = it.x, 0
+    x, case, V = it.x, 0, s.layout.variables
+    upper = rated_bar(s)
+    trust = TRUST_BAR
     for _ in range(rounds):
-        rows = constraint_rows(it.model, s.layout, s.kappa, ref, s.spec.regulator_error_Pa)
+        rows = constraint_rows(it.model, s.layout, s.kappa, ref, s.spec.design_error_Pa)
         position = np.array([k == "position" for _, _, k in rows.blocks])
         first_rows = rows.offsets[position]
-        V = s.layout.variables
         column = sp.csr_matrix((-np.ones(len(first_rows)), (first_rows,
                                 np.zeros(len(first_rows), dtype=int))), shape=(rows.A.shape[0], 1))
         b = rows.b.copy()
         b[first_rows] -= 1.0  # s0 = delta / ref - r'
-        lower = sp.hstack([-sp.eye(V), sp.csr_matrix((V, 1))])
-        A = sp.vstack([lower, sp.hstack([rows.A, column])], format="csc")
+        eye = sp.hstack([sp.eye(V), sp.csr_matrix((V, 1))])
+        lo = np.maximum(s.lower_bar, it.x - trust)
+        hi = np.minimum(upper, it.x + trust)
+        A = sp.vstack([-eye, eye, sp.hstack([rows.A, column])], format="csc")
         q = np.zeros(V + 1)
         q[-1] = 1.0
         out = solve_cone_program(sp.csc_matrix((V + 1, V + 1)), q, A,
-                                 np.concatenate([-s.lower_bar, b]),
-                                 [clarabel.NonnegativeConeT(V)] + rows.cones)
+                                 np.concatenate([-lo, hi, b]),
+                                 [clarabel.NonnegativeConeT(2 * V)] + rows.cones)
         if str(out.status) not in ("Solved", "AlmostSolved"):
             return None, x, None
-        x = np.asarray(out.x[:V])
-        z = np.asarray(out.z)[V:]
+        new = np.asarray(out.x[:V])
+        z = np.asarray(out.z)[2 * V:]
         duals = z[rows.offsets[position]]
         case = rows.blocks[int(np.flatnonzero(position)[np.argmax(duals)])][0]
+        step = float(np.abs(new - it.x).max())
+        x = new
         it = linearise_at(s, x, it.states, fixture)
+        if step < 1e-6:
+            break
+        if step >= trust * (1 - 1e-6):
+            trust *= 2.0
     _, _, disp = _outputs(s, it.stacked, it.states)
     return float(disp.max()), x, case
 
@@ -388,7 +423,7 @@ def wrist_stiffness_factor(s: Setup, it: Iterate, delta1: float, x1) -> tuple[fl
     def delta_at(k):
         fx = _stiffer(s, k)
         start = linearise_at(s, x1, fixture=fx)
-        d, _, _ = least_displacement(s, start, fixture=fx, rounds=2)
+        d, _, _ = least_displacement(s, start, fixture=fx)
         return d
 
     k2 = max(4.0, 4.0 * delta1 / tol)
@@ -436,10 +471,11 @@ def _infeasible(s: Setup, it: Iterate, status: str, t0: float) -> SetpointResult
         else:
             remedy = (f"no wrist stiffness brings it within {1e3 * tol:g} mm (with rigid wrists "
                       f"the rest of the arms still give {1e3 * rest:.3f} mm)")
+        rated = float(rated_bar(s).max())
         message = (f"the arms' compliance binds: with every pad sticking at the friction "
                    f"safety the part moves at least {1e3 * delta:.3f} mm at a pad (case "
-                   f"{case_name!r}) at any pressure, beyond the {1e3 * tol:g} mm position "
-                   f"tolerance; {remedy}")
+                   f"{case_name!r}) at any pressure up to the cylinders' {rated:g} bar "
+                   f"rating, beyond the {1e3 * tol:g} mm position tolerance; {remedy}")
         final = linearise_at(s, x, it.states)
         forces, use, disp = _outputs(s, final.stacked, final.states)
         return SetpointResult(

@@ -89,3 +89,18 @@ def stack_geometries(scenario, arms, fx: ForwardFixture, angles_deg, wrench_N, g
         mu=fx.mu if mu is None else mu, wrench_N=fx.wrench_N, length_m=fx.length_m,
         part_compliance_m_per_N=np.tile(wall, C) if np.ndim(wall) else wall)
     return Stacked(now, now, np.arange(C), np.atleast_2d(wrench_N), N)
+
+
+def turned_arms(scenario, arms, angles_deg):
+    """The scenario's arms mounted at the clamp angles ``angles_deg`` (N,) [deg] (the
+    vectorised arrays and contact points; the Pinocchio models stay the nominal ones, which
+    the forward twin does not use)."""
+    clamps = scenario.fixture.clamps
+    rotation, pivot = mount_frames(np.asarray(angles_deg, dtype=float),
+                                   [c.axial_m for c in clamps], scenario.part.radius_m,
+                                   arms.parameters)
+    frames = ring_frames(np.asarray(angles_deg, dtype=float), scenario.contact_radii_m,
+                         np.array([c.axial_m for c in clamps]),
+                         scenario.fixture.tangent_convention)
+    return replace(arms, arrays=replace(arms.arrays, rotation=rotation, pivot_m=pivot),
+                   contact_points_m=frames.positions)
