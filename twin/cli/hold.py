@@ -11,7 +11,7 @@ import argparse
 
 from . import EXIT_INFEASIBLE, EXIT_OK
 
-OBJECTIVE_NAMES = ("paper", "paper-limited", "min-pressure")
+OBJECTIVE_NAMES = ("paper", "paper-limited", "min-pressure", "hold")
 
 
 def add_parser(subparsers) -> None:
@@ -26,6 +26,9 @@ def add_parser(subparsers) -> None:
                    help="with --from-solve: the optimizer's objective (default the scenario's)")
     p.add_argument("--json", metavar="OUT.json", help="write the result as JSON")
     p.add_argument("--rrd", metavar="PATH.rrd", help="also write a Rerun recording")
+    from .hold_setpoints import add_monte_carlo_arguments
+
+    add_monte_carlo_arguments(p)
     p.set_defaults(run=run)
 
 
@@ -59,8 +62,21 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     if args.objective and not args.from_solve:
         raise ScenarioError("--objective", "applies to --from-solve only")
+    from .hold_setpoints import check_monte_carlo_arguments
+
+    check_monte_carlo_arguments(args)
     targets = chambers = None
-    if args.from_solve:
+    label = "the set pressures"
+    if args.from_solve and args.objective == "hold":  # the hold setpoints (twin.setpoints)
+        from .hold_setpoints import setpoints
+
+        held = setpoints(scenario)
+        if held.pressures_Pa is None:
+            print(f"{scenario.name}: no hold setpoints: {held.message}")
+            return EXIT_INFEASIBLE
+        pressures, label = held.pressures_Pa, "hold setpoints"
+        print(f"{scenario.name}: the hold setpoints ({held.message})")
+    elif args.from_solve:
         outcome = _from_solve(scenario, args.objective)
         if not outcome.feasible:
             print(f"{scenario.name}: the optimizer cannot hold the load, so there are no "
@@ -68,6 +84,7 @@ def run(args: argparse.Namespace) -> int:
             return EXIT_INFEASIBLE
         pressures = outcome.statics.pressure_Pa
         chambers, targets = outcome.statics.chamber, outcome.result.forces_N
+        label = f"{outcome.objective_kind} optimizer"
         print(f"{scenario.name}: the optimizer's pressures ({outcome.objective_kind} objective)")
     else:
         pressures = parse_pressures_bar(args.pressures_bar)
@@ -75,8 +92,16 @@ def run(args: argparse.Namespace) -> int:
     print(hold_table(result))
     for line in hold_lines(result):
         print(line)
+    data = result.to_dict()
+    if args.monte_carlo:
+        from .hold_setpoints import run_monte_carlo
+
+        runs = run_monte_carlo(args, scenario, pressures, label)
+        data["monte_carlo"] = runs[0]
+        if len(runs) > 1:
+            data["monte_carlo_beside"] = runs[1:]
     if args.json:
-        write_json(args.json, result.to_dict())
+        write_json(args.json, data)
     if args.rrd:
         from ..record.hold import record_hold
 

@@ -20,6 +20,12 @@ def add_parser(subparsers) -> None:
                    help="peak angular acceleration [deg/s^2]")
     p.add_argument("--profile", choices=("trapezoid", "s-curve"), default=None)
     p.add_argument("--turn", type=float, metavar="DEG", help="roll angle [deg]")
+    p.add_argument("--objective", default=None,
+                   choices=("paper", "paper-limited", "min-pressure", "hold"),
+                   help="the controller's setpoints: the optimizer re-solved (default the "
+                        "scenario's), or hold: the hold setpoints as feedforward, no squeeze")
+    p.add_argument("--schedule", action="store_true",
+                   help="with --objective hold: the pressure schedule over the roll angle")
     p.add_argument("--csv", metavar="OUT.csv", help="write the time series")
     p.add_argument("--json", metavar="OUT.json", help="write the verdict")
     p.add_argument("--rrd", metavar="PATH.rrd", help="also write a Rerun recording")
@@ -43,7 +49,18 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     motion = {"rate_deg_per_s": args.rate, "accel_deg_per_s2": args.accel,
               "profile": args.profile, "turn_deg": args.turn}
-    result = roll(scenario, motion=motion, progress=not args.no_progress)
+    pneumatics, feedforward = {"objective": args.objective}, None
+    if args.schedule:  # the hold schedule as feedforward (twin.setpoints)
+        from ..arm import FixtureArms
+        from ..errors import ScenarioError
+        from ..setpoints.feedforward import roll_feedforward
+
+        if (args.objective or scenario.pneumatics.get("objective")) != "hold":
+            raise ScenarioError("--schedule", "applies to --objective hold only")
+        feedforward = roll_feedforward(scenario, FixtureArms.from_scenario(scenario),
+                                       motion=motion, schedule=True)
+    result = roll(scenario, motion=motion, pneumatics=pneumatics, feedforward=feedforward,
+                  progress=not args.no_progress)
     for line in result.lines():
         print(line)
     if args.csv:

@@ -8,7 +8,7 @@ from . import EXIT_INFEASIBLE, EXIT_NOT_CONVERGED, EXIT_OK
 
 METHOD_NAMES = ("newton", "safe-flow", "paper-flow")
 START_NAMES = ("closure", "cone", "penalty", "lagrange", "sqp", "ga")
-OBJECTIVE_NAMES = ("paper", "paper-limited", "min-pressure")
+OBJECTIVE_NAMES = ("paper", "paper-limited", "min-pressure", "hold")
 
 
 def add_parser(subparsers) -> None:
@@ -18,7 +18,10 @@ def add_parser(subparsers) -> None:
     p.add_argument("--init", choices=START_NAMES, default=None,
                    help="initial-value algorithm (default: closure with force closure, else cone)")
     p.add_argument("--objective", choices=OBJECTIVE_NAMES, default=None,
-                   help="what to minimise (default: the scenario's [objective] kind, else paper)")
+                   help="what to minimise (default: the scenario's [objective] kind, else paper);"
+                        " hold: the pressures that hold in every [hold] case (twin.setpoints)")
+    p.add_argument("--schedule", action="store_true",
+                   help="with --objective hold: also a pressure schedule over the roll angle")
     p.add_argument("--margin", action="store_true",
                    help="also compute the disturbance margin at the supply pressure")
     p.add_argument("--json", metavar="OUT.json", help="write the result as JSON")
@@ -34,6 +37,14 @@ def run(args: argparse.Namespace) -> int:
     from ..report import outcome_dict, outcome_lines
 
     scenario = load_scenario(args.scenario)
+    if args.objective == "hold":  # setpoints against the forward twin (twin/cli/hold_setpoints)
+        from .hold_setpoints import run_solve
+
+        return run_solve(args, scenario)
+    if args.schedule:
+        from ..errors import ScenarioError
+
+        raise ScenarioError("--schedule", "applies to --objective hold only")
     outcome = run_pipeline(scenario, method=args.method, init=args.init,
                            objective=args.objective, capacity=True, margin=args.margin)
     for line in outcome_lines(outcome):
