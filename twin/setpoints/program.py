@@ -48,6 +48,8 @@ which agrees with the linear model to about 1e-6 of the force scale at the answe
 within 1 / s."""
 PEAK_RTOL = 1e-6
 """eps_t: stage 2 keeps the peak within tau* (1 + eps_t)."""
+DENSE_ENTRIES = 2_000_000
+"""Constraint rows are kept dense up to this many entries (rows x variables), else sparse."""
 
 
 @dataclass(frozen=True)
@@ -117,13 +119,13 @@ class Rows:
     """The affine constraints of one linearisation, in clarabel's form s = b - A x.
 
     Attributes:
-        A, b: Stacked rows (sparse (R, V), (R,)).
+        A, b: Stacked rows ((R, V) dense, or sparse when large; (R,)).
         cones: clarabel cones, in order.
         blocks: (case, pad, kind) of each cone ("friction" or "position").
         offsets: Row offset of each cone.
     """
 
-    A: sp.csr_matrix
+    A: np.ndarray | sp.csr_matrix
     b: np.ndarray
     cones: list
     blocks: list
@@ -245,8 +247,12 @@ def constraint_rows(model, layout: Layout, kappa: np.ndarray, tolerance_m: float
         blocks += [(int(c), i, "position") for c in cases for i in range(N)]
         offsets.append(first.ravel())
         row += 4 * nc * N
-    A = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows_i), np.concatenate(cols_i))),
-                      shape=(row, layout.variables))
+    r, c, v = np.concatenate(rows_i), np.concatenate(cols_i), np.concatenate(vals)
+    if row * layout.variables <= DENSE_ENTRIES:  # small: dense rows, no sparse overhead
+        A = np.zeros((row, layout.variables))
+        np.add.at(A, (r, c), v)
+    else:
+        A = sp.csr_matrix((v, (r, c)), shape=(row, layout.variables))
     return Rows(A, np.concatenate(b_parts), cones, blocks, np.concatenate(offsets))
 
 
@@ -271,7 +277,7 @@ def _solve(q, A, b, cones):
     from ..feasibility import solve_cone_program
 
     n = A.shape[1]
-    return solve_cone_program(sp.csc_matrix((n, n)), q, sp.csc_matrix(A), b, cones)
+    return solve_cone_program(sp.csc_matrix((n, n)), q, A, b, cones)
 
 
 def solve_stage(rows: Rows, layout: Layout, bounds: Bounds, trust=None, peak_bound=None
@@ -287,17 +293,14 @@ def solve_stage(rows: Rows, layout: Layout, bounds: Bounds, trust=None, peak_bou
     V = layout.variables
     stage1 = peak_bound is None
     nv = V + 1 if stage1 else V
-    blocks_A, blocks_b = [], []
-    # nonnegative rows: lower bound, upper bound, peak, trust region (s = b - A x >= 0)
-    eye = sp.eye(V, nv, format="csr")
-    blocks_A.append(-eye)
-    blocks_b.append(-bounds.lower)
+    eye = np.eye(V, nv)
+    # nonnegative rows (s = b - A x >= 0): lower bound, upper bound, peak, trust region
+    blocks_A, blocks_b = [-eye], [-bounds.lower]
     if bounds.upper is not None:
         blocks_A.append(eye)
         blocks_b.append(bounds.upper)
     if stage1:
-        peak = sp.hstack([sp.eye(V), -np.ones((V, 1))], format="csr")
-        blocks_A.append(peak)
+        blocks_A.append(np.hstack([np.eye(V), -np.ones((V, 1))]))
         blocks_b.append(np.zeros(V))
     else:
         blocks_A.append(eye)
@@ -308,8 +311,13 @@ def solve_stage(rows: Rows, layout: Layout, bounds: Bounds, trust=None, peak_bou
         blocks_A += [eye, -eye]
         blocks_b += [centre + half, -(centre - half)]
     nonneg = sum(blk.shape[0] for blk in blocks_A)
-    A_cone = rows.A if not stage1 else sp.hstack([rows.A, sp.csr_matrix((rows.A.shape[0], 1))])
-    A = sp.vstack(blocks_A + [A_cone], format="csc")
+    if sp.issparse(rows.A):
+        A_cone = rows.A if not stage1 else sp.hstack([rows.A,
+                                                      sp.csr_matrix((rows.A.shape[0], 1))])
+        A = sp.vstack([sp.csr_matrix(np.vstack(blocks_A)), A_cone], format="csc")
+    else:
+        A_cone = rows.A if not stage1 else np.hstack([rows.A, np.zeros((rows.A.shape[0], 1))])
+        A = sp.csc_matrix(np.vstack(blocks_A + [A_cone]))
     b = np.concatenate(blocks_b + [rows.b])
     cones = [clarabel.NonnegativeConeT(nonneg)] + rows.cones
     q = np.zeros(nv)

@@ -221,7 +221,7 @@ def program(s: Setup, model: LinearStick, x0, capped: bool, position: bool = Tru
     return Programmed(x, tau, binding, second.status, at_trust)
 
 
-TRUST_BAR = 2.0
+TRUST_BAR = 6.0
 """The first trust region's half-width [bar]: each round's pressures within this of the last
 round's (doubled while the answer sits on it)."""
 

@@ -1,0 +1,269 @@
+"""docs/setpoints.md: its numbers measured here, its words in a template.
+
+    python -m twin.setpoints.document [--samples 2000] [--quick] [--out docs/setpoints.md]
+
+runs every measurement the page shows (the hold setpoints against the optimizer's pressures
+on hold-2t: the forward check, the roll, the holding probability; paper-15t; the compliance
+case; the holding probability against the friction safety, drawn to
+``docs/figures/setpoints_probability.png``; the scenario approach's N) and renders
+``twin/data/templates/setpoints/setpoints.md.j2``. ``--quick``: few samples, a coarse roll (a
+check of the generator, not the page's numbers).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+BAR = 1e5
+ROOT = Path(__file__).resolve().parents[2]
+TEMPLATE = "setpoints/setpoints.md.j2"
+SAFETIES = (1.0, 1.05, 1.1, 1.15, 1.2, 1.25, 1.3, 1.4, 1.5)
+
+
+def _check(scenario, pressures, arms):
+    """The forward twin at the pressures on the static load: a row of the table."""
+    from ..forward import hold
+
+    r = hold(scenario, pressures, arms=arms)
+    return {
+        "held": bool(r.held), "verdict": getattr(r, "verdict", "held" if r.held else "not held"),
+        "slipping": int(sum(s == "slip" for s in r.states)),
+        "displacement_mm": 1e3 * r.pad_displacement_m, "cone_use": float(np.max(r.cone_use)),
+    }
+
+
+def _roll(scenario, pneumatics=None, feedforward=None):
+    from ..dynamics import roll
+
+    r = roll(scenario, pneumatics=pneumatics, feedforward=feedforward)
+    return {
+        "slipped": bool(r.slipped), "margin": float(r.min_margin),
+        "first_slip_s": r.first_slip_time_s, "first_slip_clamp": r.first_slip_clamp,
+        "first_slip_deg": (None if r.first_slip_time_s is None else float(np.degrees(
+            r.series["angle_rad"][np.searchsorted(r.series["time_s"], r.first_slip_time_s)]))),
+        "peak_chamber_bar": float(np.nanmax(r.series["pressure_Pa"]) / BAR),
+        "realtime": float(r.realtime_factor),
+    }
+
+
+def _mc(scenario, pressures, samples, seed, label):
+    from .montecarlo import monte_carlo
+
+    m = monte_carlo(scenario, pressures, samples, seed=seed, label=label)
+    return {"samples": m.samples, "held": m.held, "share": m.held_share,
+            "lower": m.held_share_lower_95, "fast": int((m.table["path"] == "stick").sum()),
+            "rate": m.samples_per_second, "verdicts": m.table["verdict"].value_counts().to_dict()}
+
+
+def hold_2t(samples: int, seed: int, step: float | None, rolls: bool = True) -> dict:
+    """hold-2t: the optimizer's pressures (paper, min-pressure) against the hold setpoints."""
+    import twin
+
+    from ..arm import FixtureArms
+    from ..pipeline import run
+    from .feedforward import roll_feedforward
+    from .solve import solve_setpoints
+
+    scenario = twin.load_scenario(ROOT / "scenarios" / "hold-2t.toml")
+    arms = FixtureArms.from_scenario(scenario)
+    over = {} if step is None else {"roll_step_deg": step}
+    t0 = time.perf_counter()
+    constant = solve_setpoints(scenario, arms=arms, **over)
+    schedule = solve_setpoints(scenario, arms=arms, schedule=True, **over)
+    rows = []
+    for kind in ("paper", "min-pressure"):
+        outcome = run(scenario, objective=kind, arms=arms)
+        p = outcome.statics.pressure_Pa
+        row = {"name": f"optimizer ({kind})", "peak_bar": p.max() / BAR,
+               "total_bar": p.sum() / BAR, "roll": None, "mc": None,
+               **_check(scenario, p, arms)}
+        if rolls:
+            row["roll"] = _roll(scenario, pneumatics={"objective": kind})
+        row["mc"] = _mc(scenario, p, samples, seed, kind)
+        rows.append(row)
+    if rolls:  # the optimizer with roll-2t's old 2 bar squeeze, for comparison
+        squeezed = _roll(scenario, pneumatics={"objective": "paper", "squeeze_Pa": 2e5})
+    p = constant.pressures_Pa
+    row = {"name": "hold setpoints", "peak_bar": p.max() / BAR, "total_bar": p.sum() / BAR,
+           "roll": None, "mc": None, **_check(scenario, p, arms)}
+    if rolls:
+        row["roll"] = _roll(scenario, feedforward=roll_feedforward(scenario, arms,
+                                                                   result=constant))
+    row["mc"] = _mc(scenario, p, samples, seed, "hold")
+    rows.append(row)
+    ps = schedule.schedule_Pa
+    row = {"name": "hold schedule", "peak_bar": ps.max() / BAR,
+           "total_bar": ps[0].sum() / BAR, "roll": None, "mc": None,
+           **_check(scenario, ps[0], arms)}
+    if rolls:
+        row["roll"] = _roll(scenario, feedforward=roll_feedforward(scenario, arms,
+                                                                   result=schedule))
+    rows.append(row)
+    return {
+        "rows": rows, "squeezed": squeezed if rolls else None,
+        "constant": _summary(constant), "schedule": _summary(schedule),
+        "pressures_bar": (constant.pressures_Pa / BAR).tolist(),
+        "schedule_peak_bar": float(ps.max() / BAR), "schedule_angles": len(ps),
+        "cases": len(constant.case_names), "solve_s": time.perf_counter() - t0,
+    }
+
+
+def _summary(r) -> dict:
+    worst = int(np.argmin(r.cone_margins))
+    far = int(np.argmax(r.displacements_m))
+    return {
+        "feasible": r.feasible, "message": r.message, "binding_case": r.binding_case,
+        "binding_constraint": r.binding_constraint, "agreement": r.agreement,
+        "rounds": r.rounds, "least_margin": float(r.cone_margins[worst]),
+        "least_margin_case": r.case_names[worst], "displacement_mm": 1e3 * r.displacements_m[far],
+        "displacement_case": r.case_names[far],
+        "min_supply_bar": None if r.min_supply_pressure_Pa is None
+        else r.min_supply_pressure_Pa / BAR,
+        "peak_bar": None if r.pressures_Pa is None else float(r.pressures_Pa.max() / BAR),
+    }
+
+
+def paper_15t() -> dict:
+    """paper-15t: the optimizer's pressures, the hold setpoints with 160 and 250 mm bores."""
+    import twin
+
+    from ..arm import FixtureArms
+    from ..pipeline import run
+    from .solve import solve_setpoints
+
+    base = twin.load_scenario(ROOT / "scenarios" / "paper-15t.toml")
+    big = base.updated({"arm": {"bore_m": 0.25}})
+    out = {}
+    outcome = run(base)
+    out["optimizer"] = {"peak_bar": outcome.statics.pressure_Pa.max() / BAR,
+                        **_check(base, outcome.statics.pressure_Pa, outcome.arms)}
+    for key, scenario, tol in (("bore160_tol25", base, 0.025), ("bore250_tol25", big, 0.025),
+                               ("bore250_tol2", big, 0.002)):
+        r = solve_setpoints(scenario, position_tolerance_m=tol)
+        entry = _summary(r)
+        arms = FixtureArms.from_scenario(scenario)
+        entry["check"] = _check(scenario, r.pressures_Pa, arms)
+        if not r.feasible and r.binding_constraint == "supply":
+            again = solve_setpoints(scenario, position_tolerance_m=tol,
+                                    supply_pressure_Pa=1.01 * r.min_supply_pressure_Pa)
+            entry["at_least_supply"] = {"feasible": again.feasible,
+                                        **_check(scenario, again.pressures_Pa, arms)}
+        out[key] = entry
+    return out
+
+
+def compliance(step: float | None) -> dict:
+    """hold-2t with a 1 mm tolerance: the arms' compliance binds."""
+    import twin
+
+    from .solve import solve_setpoints
+
+    scenario = twin.load_scenario(ROOT / "scenarios" / "hold-2t.toml")
+    over = {} if step is None else {"roll_step_deg": step}
+    r = solve_setpoints(scenario, position_tolerance_m=0.001, **over)
+    c = r.compliance
+    return {"message": r.message, "least_mm": 1e3 * c.least_displacement_m, "case": c.case,
+            "factor": c.wrist_factor,
+            "stiffness": None if c.wrist_stiffness_Nm_per_rad is None
+            else float(c.wrist_stiffness_Nm_per_rad[0, 0])}
+
+
+def probability_curve(samples: int, seed: int, step: float | None) -> list[dict]:
+    """The holding probability of hold-2t's setpoints designed at each friction safety."""
+    import twin
+
+    from ..arm import FixtureArms
+    from .montecarlo import monte_carlo
+    from .solve import solve_setpoints
+
+    scenario = twin.load_scenario(ROOT / "scenarios" / "hold-2t.toml")
+    arms = FixtureArms.from_scenario(scenario)
+    over = {} if step is None else {"roll_step_deg": step}
+    points = []
+    for s in SAFETIES:
+        r = solve_setpoints(scenario, arms=arms, friction_safety=s, **over)
+        m = monte_carlo(scenario, r.pressures_Pa, samples, seed=seed)
+        points.append({"safety": s, "peak_bar": float(r.pressures_Pa.max() / BAR),
+                       "feasible": r.feasible, "share": m.held_share,
+                       "lower": m.held_share_lower_95})
+    return points
+
+
+def draw_probability(points: list[dict], samples: int, path: Path) -> Path:
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(7.5, 4.2), layout="constrained")
+    ax = fig.subplots()
+    s = np.array([p["safety"] for p in points])
+    share = np.array([p["share"] for p in points])
+    lower = np.array([p["lower"] for p in points])
+    ax.plot(s, 100 * share, "o-", color="C0", label="held share")
+    ax.plot(s, 100 * lower, "v--", color="C0", alpha=0.6,
+            label="95 % lower bound (Clopper-Pearson)")
+    ax.axhline(99, color="0.5", lw=0.8, ls=":")
+    ax.set_xlabel("friction safety s of the design (cone use <= 1/s at mu = 0.4)")
+    ax.set_ylabel("held in the Monte Carlo [%]")
+    twin_ax = ax.twinx()
+    twin_ax.plot(s, [p["peak_bar"] for p in points], "s-", color="C3", lw=1.0,
+                 label="peak pressure")
+    twin_ax.set_ylabel("peak set pressure [bar]", color="C3")
+    ax.set_title(f"hold-2t: {samples} samples (mu 0.32-0.48, mass +-5 %, centre of mass "
+                 "+-10 mm, regulator +-0.05 bar, angles +-0.2 deg)", fontsize=9)
+    lines = ax.get_legend_handles_labels()
+    more = twin_ax.get_legend_handles_labels()
+    ax.legend(lines[0] + more[0], lines[1] + more[1], loc="lower right", fontsize=8)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    return path
+
+
+def measure(samples: int = 2000, seed: int = 0, curve_samples: int = 1000,
+            step: float | None = None, rolls: bool = True) -> dict:
+    """Every number of the page."""
+    from .confidence import scenario_sample_size
+
+    exact, explicit = scenario_sample_size(0.01, 1e-6, 8)
+    return {
+        "samples": samples, "seed": seed, "curve_samples": curve_samples,
+        "hold_2t": hold_2t(samples, seed, step, rolls), "paper_15t": paper_15t(),
+        "compliance": compliance(step),
+        "curve": probability_curve(curve_samples, seed, step),
+        "scenario_n": {"exact": exact, "explicit": explicit, "epsilon": 0.01, "beta": 1e-6,
+                       "d": 8},
+    }
+
+
+def render(numbers: dict) -> str:
+    from ..templating import render as render_template
+
+    return render_template(TEMPLATE, **numbers)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--samples", type=int, default=2000)
+    parser.add_argument("--curve-samples", type=int, default=1000)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--out", default=str(ROOT / "docs" / "setpoints.md"))
+    parser.add_argument("--figures", default=str(ROOT / "docs" / "figures"))
+    args = parser.parse_args(argv)
+    if args.quick:
+        numbers = measure(40, args.seed, 20, step=45.0, rolls=False)
+    else:
+        numbers = measure(args.samples, args.seed, args.curve_samples)
+    figure = draw_probability(numbers["curve"], numbers["curve_samples"],
+                              Path(args.figures) / "setpoints_probability.png")
+    from ..io import atomic_write_text
+
+    atomic_write_text(args.out, render(numbers))
+    print(f"{args.out}, {figure}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
