@@ -112,9 +112,10 @@ def test_the_controller_settles_within_one_percent_of_its_target(rolling, feedba
 
 @pytest.mark.slow
 def test_a_roll_fast_enough_to_slip_is_reported_with_the_time_and_the_clamp(rolling):
-    """With a 1 bar squeeze a 90 deg roll at 160 deg/s holds; at 480 deg/s (and 480 deg/s^2) a
-    pad slides more than the tolerance: reported with the time (during the move) and the clamp."""
-    squeeze = {"squeeze_Pa": 1e5}
+    """With the optimizer's targets and a 1 bar squeeze a 90 deg roll at 160 deg/s holds; at
+    480 deg/s (and 480 deg/s^2) a pad slides more than the tolerance: reported with the time
+    (during the move) and the clamp."""
+    squeeze = {"squeeze_Pa": 1e5, "objective": "paper"}  # roll-2t itself rolls on hold setpoints
     slow = roll(rolling, motion={"turn_deg": 90.0, "rate_deg_per_s": 160.0,
                                  "accel_deg_per_s2": 160.0, "jerk_deg_per_s3": 640.0},
                 pneumatics=squeeze)

@@ -52,7 +52,7 @@ def slipping(experiment, tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def steady(root, tmp_path_factory):
-    """roll-2t over 10 deg (its 2 bar squeeze): no pad slips."""
+    """roll-2t over 10 deg (on its hold setpoints): no pad slips."""
     scenario = twin.load_scenario(root / "scenarios" / "roll-2t.toml")
     r = roll(scenario, motion={"turn_deg": 10.0, "rate_deg_per_s": 20.0, "settle_s": 0.2})
     path = record_roll(tmp_path_factory.mktemp("roll") / "steady.rrd", r)

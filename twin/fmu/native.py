@@ -105,10 +105,11 @@ def fmi_headers_dir() -> Path:
 
 FMU_FILES = ("arm.", "fmi", "fmu_")
 """This FMU layer's own files in twin/native (prefixes); py_* belong to the Python extension."""
-EXTENSION_FILES = ("py_", "loop.", "coulomb.")
+EXTENSION_FILES = ("py_", "loop.", "coulomb.", "stick.")
 """The Python extension's own files (prefixes): the bindings, the dynamic twin's closed loop
-(loop.c, ``twin.dynamics.plant``) and the forward twin's return map (coulomb.c,
-``twin.forward.coulomb``), which no FMU runs."""
+(loop.c, ``twin.dynamics.plant``), the forward twin's return map (coulomb.c,
+``twin.forward.coulomb``) and its batched sticking solve (stick.c, ``twin.setpoints``), which
+no FMU runs."""
 
 
 def core_files() -> tuple[str, ...]:
