@@ -55,6 +55,7 @@ def test_hold_from_solve_hold_and_monte_carlo(tmp_path, root):
     assert code == 0
     d = json.loads(out.read_text())
     assert d["held"] and all(c["state"] == "stick" for c in d["clamps"])
+    assert d["setpoints"]["objective_kind"] == "hold"
     mc = d["monte_carlo"]
     assert mc["samples"] == 20 and mc["seed"] == 4
     assert {"held", "held_share", "held_share_lower_95", "worst"} <= set(mc)

@@ -65,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
     from .hold_setpoints import check_monte_carlo_arguments
 
     check_monte_carlo_arguments(args)
-    targets = chambers = None
+    targets = chambers = held = None
     label = "the set pressures"
     if args.from_solve and args.objective == "hold":  # the hold setpoints (twin.setpoints)
         from .hold_setpoints import setpoints
@@ -93,6 +93,8 @@ def run(args: argparse.Namespace) -> int:
     for line in hold_lines(result):
         print(line)
     data = result.to_dict()
+    if held is not None:  # the setpoint solve's own fields (objective_kind "hold", cases, ...)
+        data["setpoints"] = held.to_dict()
     if args.monte_carlo:
         from .hold_setpoints import run_monte_carlo
 

@@ -136,11 +136,15 @@ def stick_equilibria(st: Stacked, tol_N, start, max_iter: int = MAX_NEWTON) -> S
     residual = np.full(C, np.inf)
     iterations = np.zeros(C, dtype=int)
     active = np.arange(C)
+    sub, shifted, arms = None, None, None
     for it in range(max_iter + 1):
-        arms = (active[:, None] * N + np.arange(N)).ravel()
-        B = fx.B[arms]
-        shifted = P0[arms] + np.einsum("mkj,mj->mk", B, np.repeat(d[active], N, axis=0))
-        sub = take(fx, arms, touch_m=shifted)
+        if sub is None or len(arms) != N * len(active):  # the active cases' fixture, once per set
+            arms = (active[:, None] * N + np.arange(N)).ravel()
+            B = fx.B[arms]
+            shifted = np.empty((len(arms), 3))
+            sub = take(fx, arms, touch_m=shifted)
+        # P0 + B_i d_c in place: the fixture holds the array (d enters only through it)
+        shifted[:] = P0[arms] + np.einsum("mkj,mj->mk", B, np.repeat(d[active], N, axis=0))
         state = ForwardState(q[arms], f[arms], np.zeros((len(arms), 2)), np.zeros(6))
         law = linearise(sub, state)
         na = len(active)
