@@ -95,16 +95,21 @@ def run(args: argparse.Namespace) -> int:
     data = result.to_dict()
     if held is not None:  # the setpoint solve's own fields (objective_kind "hold", cases, ...)
         data["setpoints"] = held.to_dict()
+    runs = []
     if args.monte_carlo:
-        from .hold_setpoints import run_monte_carlo
+        from .hold_setpoints import monte_carlo_json, run_monte_carlo
 
         runs = run_monte_carlo(args, scenario, pressures, label)
-        data["monte_carlo"] = runs[0]
+        data["monte_carlo"] = monte_carlo_json(runs[0])
         if len(runs) > 1:
-            data["monte_carlo_beside"] = runs[1:]
+            data["monte_carlo_beside"] = [monte_carlo_json(r) for r in runs[1:]]
     if args.json:
         write_json(args.json, data)
-    if args.rrd:
+    if args.rrd and held is not None:  # the setpoint solve's recording, with the Monte Carlo
+        from ..record.setpoints import record_setpoints
+
+        print(f"recording: {record_setpoints(args.rrd, held, runs)}")
+    elif args.rrd:
         from ..record.hold import record_hold
 
         print(f"recording: {record_hold(args.rrd, result)}")

@@ -68,9 +68,10 @@ def run_solve(args: argparse.Namespace, scenario) -> int:
     return EXIT_OK if result.feasible else EXIT_INFEASIBLE
 
 
-def run_monte_carlo(args, scenario, pressures_Pa, label: str) -> list[dict]:
+def run_monte_carlo(args, scenario, pressures_Pa, label: str) -> list:
     """The Monte Carlo of the pressures (and ``--beside``'s on the same samples): prints, writes
-    the table, returns the JSON objects (the first is ``monte_carlo``)."""
+    the table, returns the runs (:class:`~twin.setpoints.montecarlo.MonteCarloResult`; the
+    first is the pressures')."""
     from ..setpoints.montecarlo import monte_carlo
 
     runs = [(label, pressures_Pa)]
@@ -90,7 +91,12 @@ def run_monte_carlo(args, scenario, pressures_Pa, label: str) -> list[dict]:
             print(line)
         if args.table and name == label:
             print(f"failed samples: {result.write_failed(args.table)}")
-        d = result.to_dict()
-        d["pressures"] = name
-        out.append(d)
+        out.append(result)
     return out
+
+
+def monte_carlo_json(run) -> dict:
+    """The ``monte_carlo`` object of a run, with which pressures it sampled."""
+    d = run.to_dict()
+    d["pressures"] = run.label
+    return d
