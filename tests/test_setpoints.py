@@ -242,6 +242,19 @@ def test_schedule_is_no_higher_than_constant_and_holds(rolled, hold2t):
     assert sched.agreement <= 1e-6
 
 
+def test_schedule_step_limit(hold2t):
+    """schedule_step_Pa bounds the change from one sampled angle to the next (the last to the
+    first over a full turn), at some cost in peak or total, never in feasibility here."""
+    free = solve_setpoints(hold2t, roll_step_deg=STEP, schedule=True)
+    limited = solve_setpoints(hold2t, roll_step_deg=STEP, schedule=True, schedule_step_Pa=2e4)
+    assert limited.feasible
+    p = limited.schedule_Pa
+    steps = np.abs(np.diff(np.vstack([p, p[:1]]), axis=0))
+    assert steps.max() <= 2e4 * (1 + 1e-6)
+    assert np.abs(np.diff(np.vstack([free.schedule_Pa, free.schedule_Pa[:1]]), axis=0)).max() > 2e4
+    assert p.max() >= free.schedule_Pa.max() * (1 - 1e-6)
+
+
 def test_cases_vertices_and_their_wrenches(hold2t):
     """The roll's cases: every 45 deg, the Newton-Euler vertices at the peak rate and
     acceleration (the centre of mass on the axis: the rate drops out), and a robust box's 2 x 4

@@ -15,6 +15,7 @@ regulator_error_Pa = 5.0e3          # each pressure may be off by this, either w
 angle_error_deg = 0.2               # Monte Carlo only: each clamp's angle error
 distribution = "uniform"            # Monte Carlo: "uniform" over the ranges, or "normal"
 robust = true                       # design for every vertex of the ranges (false: nominal)
+schedule_step_Pa = 2.0e4            # --schedule: the most a pressure changes per roll step
 ```
 
 The ranges are the cases the setpoints are designed for (:mod:`.cases`; with
@@ -85,6 +86,9 @@ class HoldOptions(BaseModel):
     distribution: Literal["uniform", "normal"] = Field(
         "uniform", description="Monte Carlo: uniform over the ranges, or normal (range = +-3 "
         "sigma)")
+    schedule_step_Pa: Positive | None = Field(
+        None, description="With a schedule: the most a pressure may change from one sampled "
+        "roll angle to the next [Pa]; None: no limit")
     robust: bool = Field(
         True, description="Design for every vertex of the ranges and every regulator error; "
         "false: for the nominal part, mu and pressures (the ranges then serve the Monte Carlo)")

@@ -108,10 +108,27 @@ def schedule_layout(group_of_clamp, angle_index, first: int, angles: int) -> Lay
 
 @dataclass(frozen=True)
 class Bounds:
-    """Pressure bounds [bar]: lower (V,), upper (V,) or None (stage 1 without the supply)."""
+    """Pressure bounds [bar]: lower (V,), upper (V,) or None (stage 1 without the supply);
+    ``steps`` (R, V) and ``step_limit`` [bar]: |steps x| <= step_limit (a schedule's change
+    from one angle to the next), or None."""
 
     lower: np.ndarray
     upper: np.ndarray | None
+    steps: np.ndarray | None = None
+    step_limit: float | None = None
+
+
+def schedule_steps(layout: Layout, angles: int, closed: bool) -> np.ndarray:
+    """The differences x_(k+1, g) - x_(k, g) of a schedule layout, (R, V); ``closed``: the last
+    angle wraps to the first (a full turn)."""
+    G = layout.groups
+    pairs = [(k, k + 1) for k in range(angles - 1)] + ([(angles - 1, 0)] if closed else [])
+    D = np.zeros((len(pairs) * G, layout.variables))
+    for r, (a, b) in enumerate(pairs):
+        for g in range(G):
+            D[r * G + g, b * G + g] = 1.0
+            D[r * G + g, a * G + g] = -1.0
+    return D
 
 
 @dataclass(frozen=True)
@@ -310,6 +327,10 @@ def solve_stage(rows: Rows, layout: Layout, bounds: Bounds, trust=None, peak_bou
         half = np.broadcast_to(half, (V,))
         blocks_A += [eye, -eye]
         blocks_b += [centre + half, -(centre - half)]
+    if bounds.steps is not None:
+        D = np.hstack([bounds.steps, np.zeros((len(bounds.steps), nv - V))])
+        blocks_A += [D, -D]
+        blocks_b += [np.full(len(D), bounds.step_limit)] * 2
     nonneg = sum(blk.shape[0] for blk in blocks_A)
     if sp.issparse(rows.A):
         A_cone = rows.A if not stage1 else sp.hstack([rows.A,

@@ -44,6 +44,7 @@ from .program import (
     constant_layout,
     constraint_rows,
     schedule_layout,
+    schedule_steps,
     solve_working,
 )
 from .result import Compliance, SetpointResult
@@ -83,6 +84,17 @@ class Setup:
     kappa: np.ndarray
     tol_N: np.ndarray
     schedule_angles_deg: np.ndarray | None
+
+    def bounds(self, upper) -> Bounds:
+        """The pressure bounds [bar] (a schedule's step limit with them)."""
+        step = self.spec.options.schedule_step_Pa
+        if self.schedule_angles_deg is None or step is None:
+            return Bounds(self.lower_bar, upper)
+        angles = self.schedule_angles_deg
+        closed = len(angles) > 1 and (angles[-1] - angles[0] + np.diff(angles).min()
+                                      >= 360.0 - 1e-9)
+        return Bounds(self.lower_bar, upper, schedule_steps(self.layout, len(angles), closed),
+                      step / BAR)
 
     @property
     def lower_bar(self) -> np.ndarray:
@@ -203,17 +215,17 @@ def program(s: Setup, model: LinearStick, x0, capped: bool, position: bool = Tru
                            s.spec.position_tolerance_m if position else None,
                            s.spec.design_error_Pa)
     box = None if trust is None else (x0, trust)
-    first, work = solve_working(rows, s.layout, Bounds(s.lower_bar, None), x0, trust=box)
+    first, work = solve_working(rows, s.layout, s.bounds(None), x0, trust=box)
     if first.x is None and box is not None:
         box = None
-        first, work = solve_working(rows, s.layout, Bounds(s.lower_bar, None), x0)
+        first, work = solve_working(rows, s.layout, s.bounds(None), x0)
     if first.x is None:
         return Programmed(None, None, None, first.status)
     binding = rows.blocks[int(np.argmax(first.duals))] if first.duals is not None else None
     tau = first.peak
     within = tau <= s.supply_bar.min() * (1 + 1e-12)
     upper = s.supply_bar if (capped and within) else None
-    second, _ = solve_working(rows, s.layout, Bounds(s.lower_bar, upper), first.x,
+    second, _ = solve_working(rows, s.layout, s.bounds(upper), first.x,
                               peak_bound=max(tau, s.lower_bar.max()) * (1.0 + PEAK_RTOL),
                               keep=work, trust=box)
     x = second.x if second.x is not None else first.x
