@@ -93,16 +93,23 @@ def linear_stick(st: Stacked, states: StickStates, pressure_now_Pa, pressure_tou
     """The model at the converged states of the stacked cases (pressures (C, N) [Pa])."""
     fx, C, N = st.fixture, st.cases, st.count
     L = fx.length_m
-    shifted = states.touch_m + np.einsum("mkj,mj->mk", fx.B, np.repeat(states.d, N, axis=0))
-    extra = np.zeros((fx.count, 7, 1))
-    extra[:, 4, 0] = 1.0 / fx.rows.lever_m  # d res_4 / d tau_act = -1 / L1
-    law = linearise(take(fx, np.arange(fx.count), touch_m=shifted),
-                    ForwardState(states.q, states.f, np.zeros((fx.count, 2)), np.zeros(6)), extra)
-    N_gain = law.force_gain  # (M, 3, 3)
     per_Pa = torques(fx.rows, np.ones(fx.count))  # d tau / d p, (M,) [N m / Pa]
-    g = law.extra[:, 4:7, 0] * per_Pa[:, None]  # d f / d p now, fixed pad, (M, 3)
-    at_touch = take(st.touch_fixture, st.touch_arms())
-    dP0 = touch_sensitivity(at_touch, states.touch_q, states.touch_f) * per_Pa[:, None]
+    if states.gains is not None:  # the compiled core's, at its answer
+        N_gain = states.gains.force_gain
+        g = states.gains.torque_gain * per_Pa[:, None]
+        dP0 = states.gains.touch_gain * per_Pa[:, None]
+    else:
+        shifted = states.touch_m + np.einsum("mkj,mj->mk", fx.B,
+                                             np.repeat(states.d, N, axis=0))
+        extra = np.zeros((fx.count, 7, 1))
+        extra[:, 4, 0] = 1.0 / fx.rows.lever_m  # d res_4 / d tau_act = -1 / L1
+        law = linearise(take(fx, np.arange(fx.count), touch_m=shifted),
+                        ForwardState(states.q, states.f, np.zeros((fx.count, 2)), np.zeros(6)),
+                        extra)
+        N_gain = law.force_gain  # (M, 3, 3)
+        g = law.extra[:, 4:7, 0] * per_Pa[:, None]  # d f / d p now, fixed pad, (M, 3)
+        at_touch = take(st.touch_fixture, st.touch_arms())
+        dP0 = touch_sensitivity(at_touch, states.touch_q, states.touch_f) * per_Pa[:, None]
     h = np.einsum("mkl,ml->mk", N_gain, dP0)  # d f / d p at the touch, fixed part, (M, 3)
     B = fx.B.reshape(C, N, 3, 6)
     Bs_T = fx.B_scaled_T.reshape(C, N, 6, 3)

@@ -94,6 +94,7 @@ class StickStates:
         touch_q, touch_f: The touch state, (M, 4), (M, 3) [N]; touch_m: P^0 (M, 3) [m].
         converged: Per case, (C,); residual_N: the largest scaled residual per case (C,) [N];
             iterations: Newton steps per case (C,).
+        gains: The compiled core's gains at the answer (:class:`.native.Gains`), or None.
     """
 
     q: np.ndarray
@@ -105,6 +106,7 @@ class StickStates:
     converged: np.ndarray
     residual_N: np.ndarray
     iterations: np.ndarray
+    gains: object = None
 
 
 def _case_sum(x: np.ndarray, cases: int, count: int) -> np.ndarray:
@@ -177,13 +179,18 @@ def stick_equilibria(st: Stacked, tol_N, start, max_iter: int = MAX_NEWTON) -> S
     return StickStates(q, f, d, None, None, P0, converged, residual, iterations)
 
 
-def solve_stacked(st: Stacked, tol_N, start=None) -> StickStates:
+def solve_stacked(st: Stacked, tol_N, start=None, native: bool | None = None) -> StickStates:
     """Touch, then every case's sticking equilibrium.
 
     ``start``: (q, f, d) as for :func:`stick_equilibria` (default: each case's touch state and
     d = 0); the touch is solved afresh either way. A case whose touch did not converge is not
-    converged.
+    converged. ``native``: in the compiled core (:mod:`.native`; it starts every case from its
+    touch); None: when the core has it.
     """
+    from . import native as core
+
+    if native or (native is None and core.available()):
+        return core.solve(st, tol_N)
     tq, tf, pad, ok = touch_states(st.touch_fixture, float(np.min(tol_N)))
     arms = st.touch_arms()
     stacked = replace(st, fixture=st.fixture.with_touch(pad[arms]))
