@@ -86,5 +86,13 @@ def fixture_constants(scenario: Scenario) -> str:
         "};",
         f"const char *const twin_fmu_clamp_names[TWIN_FMU_COUNT] = {{{names}}};",
         "",
+        hold_constants(scenario, arms),
     ]
     return "\n".join(parts)
+
+
+def hold_constants(scenario: Scenario, arms) -> str:
+    """objective_kind 3: the hold setpoints over the roll angle (:mod:`twin.setpoints.fmu`)."""
+    from ..setpoints.fmu import c_constants, hold_table
+
+    return c_constants(hold_table(scenario, arms), c_double, c_string)

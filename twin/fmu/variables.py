@@ -62,7 +62,9 @@ DEFAULT_MAX_ITERATIONS = 50
 OBJECTIVE_CODES = {kind: code for code, kind in enumerate(OBJECTIVE_KINDS)}
 """The ``objective_kind`` parameter's values: 0 paper (Eq. 14), 1 paper-limited, 2 min-pressure
 (the scenario's ``[objective] kind`` names in order; ``twin_objective_kind`` in
-twin/native/objectives.h)."""
+twin/native/objectives.h), and :data:`HOLD_CODE`."""
+HOLD_CODE = len(OBJECTIVE_KINDS)
+"""``objective_kind`` 3: the hold setpoints baked at build time (:mod:`twin.setpoints.fmu`)."""
 
 STATUS_OK, STATUS_NOT_CONVERGED, STATUS_BAD_INPUT, STATUS_INFEASIBLE, STATUS_ERROR = range(5)
 """The ``status`` output: the CLI's exit codes (0 to 3), and 4 for an unexpected error."""
@@ -211,8 +213,11 @@ def optimizer_variables(scenario: Scenario) -> tuple[Variable, ...]:
                  "Objective of the clamp forces: 0 paper (Eq. 14), 1 paper-limited (Eq. 14 "
                  "among the forces the arms deliver at the supply; none: feasible false, "
                  "status 3), 2 min-pressure (the least largest cylinder pressure, Eq. 14 "
-                 "among its ties)", None, OBJECTIVE_CODES[scenario.objective.kind], 0,
-                 len(OBJECTIVE_KINDS) - 1),
+                 "among its ties), 3 hold (the hold setpoints of the scenario's [hold] cases, "
+                 "solved at build time and tabulated over the roll angle, read off gravity_dir: "
+                 "pressure outputs the setpoints, force outputs the forward twin's forces at "
+                 "them; twin.setpoints)", None, OBJECTIVE_CODES[scenario.objective.kind], 0,
+                 HOLD_CODE),
         Variable("compute_capacity", "Boolean", P,
                  "Also compute min_supply_pressure under objective_kind 0 and "
                  "disturbance_margin under every kind (arm poses and barrier solves: 1 to "

@@ -66,9 +66,9 @@ const char *fmu_check_parameters(const double *v, char *text, size_t size)
         return text;
     }
     if (!(v[FMU_VR_OBJECTIVE_KIND] == 0.0 || v[FMU_VR_OBJECTIVE_KIND] == 1.0 ||
-          v[FMU_VR_OBJECTIVE_KIND] == 2.0)) {
-        snprintf(text, size, "parameter objective_kind must be 0 (paper), 1 (paper-limited) or "
-                 "2 (min-pressure) (got %d)", (int)v[FMU_VR_OBJECTIVE_KIND]);
+          v[FMU_VR_OBJECTIVE_KIND] == 2.0 || v[FMU_VR_OBJECTIVE_KIND] == 3.0)) {
+        snprintf(text, size, "parameter objective_kind must be 0 (paper), 1 (paper-limited), "
+                 "2 (min-pressure) or 3 (hold) (got %d)", (int)v[FMU_VR_OBJECTIVE_KIND]);
         return text;
     }
     if (v[FMU_VR_MAX_ITERATIONS] < 1.0) {

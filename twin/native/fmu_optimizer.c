@@ -18,6 +18,10 @@
  *   5. forces, normal forces, cone margins, phi; the arm statics (arm.c) for the
  *      arms' apparent gravity g - a.
  *
+ * objective_kind 3 (hold) solves nothing: the hold setpoints baked at build time
+ * (twin/setpoints/fmu.py) at the roll angle read off gravity_dir, their forces in the forward
+ * twin, phi there; the pressure outputs are the setpoints.
+ *
  * This is the call order of docs/objectives.md ("For the native FMU") and the Python API's
  * (twin.objectives.solve_objective, capacity_report, disturbance_margin): the same C code.
  * Never NaN, never an error: a non-finite input or an invalid parameter (status 2), a
@@ -367,6 +371,7 @@ typedef struct published {
     double min_supply_Pa, margin_N;
     int converged, iterations;
     const char *why;            /* not converged: why (NULL: Newton's message) */
+    const double *pressures;    /* objective_kind 3: the set pressures [Pa] (NULL: statics) */
 } published;
 
 static fmu_status publish(fmu_instance *inst, const double w[6], const double w_obj[6],
@@ -393,7 +398,12 @@ static fmu_status publish(fmu_instance *inst, const double w[6], const double w_
         o[4] = 0.0;
         if (margin(xi, mu) * twin_fmu_scale < min_margin)
             min_margin = margin(xi, mu) * twin_fmu_scale;
-        if (pressures) {
+        if (p->pressures) { /* hold: the setpoints themselves, within the supply */
+            o[4] = p->pressures[i];
+            if (o[4] > max_pressure)
+                max_pressure = o[4];
+            within &= o[4] <= wk->arms[i].supply;
+        } else if (pressures) {
             twin_arm_statics st;
             twin_arm_solve(&wk->arms[i], f, g, m->have_q ? m->q[i] : NULL, &st);
             if (!st.converged && m->have_q)
@@ -421,7 +431,7 @@ static fmu_status publish(fmu_instance *inst, const double w[6], const double w_
             return fail(inst, TWIN_FMU_STATUS_ERROR,
                         "internal error: the solve gave non-finite outputs; outputs kept", time_s);
         }
-    m->have_q = pressures;
+    m->have_q = pressures && !p->pressures;
     for (i = 0; i < TWIN_FMU_COUNT * 5; ++i)
         v[FMU_VR_CLAMP_BASE + i] = out[i];
     v[FMU_VR_OBJECTIVE] = out[5 * TWIN_FMU_COUNT];
@@ -433,7 +443,8 @@ static fmu_status publish(fmu_instance *inst, const double w[6], const double w_
     v[FMU_VR_DISTURBANCE_MARGIN] = p->margin_N;
     memcpy(m->x, x, sizeof m->x);
     m->have_x = 1;
-    feasible = min_margin > 0.0 && residual_N(x, w_obj) <= 1e-6 * load_norm_N(w);
+    feasible = min_margin > 0.0 && (p->pressures ? twin_fmu_hold_feasible
+                                    : residual_N(x, w_obj) <= 1e-6 * load_norm_N(w));
     v[FMU_VR_FEASIBLE] = feasible;
     v[FMU_VR_PRESSURES_WITHIN_LIMITS] = within;
     v[FMU_VR_ITERATIONS] = p->iterations;
@@ -497,6 +508,7 @@ static fmu_status objectives(fmu_instance *inst, const double w[6], const double
     p.converged = converged;
     p.iterations = iterations;
     p.why = NULL;
+    p.pressures = NULL;
     p.min_supply_Pa = p.margin_N = 0.0;
     settled_arrays(&wk->least, &least);
     settled_arrays(&wk->answer, &answer);
@@ -556,6 +568,87 @@ static fmu_status objectives(fmu_instance *inst, const double w[6], const double
     return publish(inst, w, w_obj, &p, time_s);
 }
 
+/* --- objective_kind 3: the hold setpoints ---------------------------------------------------- */
+
+/* The roll angle read off gravity_dir: theta = phi0 - phi, phi = atan2(g_z, g_y) (of the
+ * scenario's gravity for phi0), g(theta) = R_x(-theta) g0; 0 without a Y0Z0 component. */
+static double hold_angle(const double *v)
+{
+    const double *g0 = twin_fmu_hold_g0;
+    const double gy = v[FMU_VR_GRAVITY_DIR_Y], gz = v[FMU_VR_GRAVITY_DIR_Z];
+    if (hypot(gy, gz) == 0.0 || hypot(g0[1], g0[2]) == 0.0)
+        return 0.0;
+    return atan2(g0[2], g0[1]) - atan2(gz, gy);
+}
+
+/* The table at the angle theta, linearly (periodic over a full turn, else held at its ends):
+ * the set pressures p (N) [Pa] and the forces f (3 N) [N] (twin.setpoints.fmu.interpolate). */
+static void hold_row(double theta, double *p, double *f)
+{
+    const int K = twin_fmu_hold_count, N = TWIN_FMU_COUNT;
+    const double *a = twin_fmu_hold_angles, two_pi = 2.0 * acos(-1.0);
+    int k = 0, k1 = 0, i;
+    double u = 0.0;
+    if (K > 1 && twin_fmu_hold_periodic) {
+        double t = a[0] + fmod(theta - a[0], two_pi);
+        if (t < a[0])
+            t += two_pi;
+        while (k + 1 < K && a[k + 1] <= t)
+            ++k;
+        k1 = (k + 1) % K;
+        u = (t - a[k]) / ((k1 ? a[k1] : a[0] + two_pi) - a[k]);
+    } else if (K > 1) {
+        const double t = theta < a[0] ? a[0] : (theta > a[K - 1] ? a[K - 1] : theta);
+        while (k + 2 < K && a[k + 1] <= t)
+            ++k;
+        k1 = k + 1;
+        u = (t - a[k]) / (a[k1] - a[k]);
+    }
+    for (i = 0; i < N; ++i)
+        p[i] = (1.0 - u) * twin_fmu_hold_pressures[k * N + i]
+               + u * twin_fmu_hold_pressures[k1 * N + i];
+    for (i = 0; i < 3 * N; ++i)
+        f[i] = (1.0 - u) * twin_fmu_hold_forces[3 * k * N + i]
+               + u * twin_fmu_hold_forces[3 * k1 * N + i];
+}
+
+/* Publish the setpoints at this step's roll angle: the forces in the contact frames, phi of
+ * Eq. 14 there, the setpoints as the pressure outputs; status 3 when they do not hold every
+ * case within the supply (the table then holds the least supply's setpoints). */
+static fmu_status hold_step(fmu_instance *inst, const double w[6], const double w_obj[6],
+                            double time_s)
+{
+    work *wk = WORK(inst);
+    double pressures[TWIN_FMU_COUNT], f[3 * TWIN_FMU_COUNT];
+    published p;
+    fmu_status result;
+    int i, j;
+    hold_row(hold_angle(inst->s.values), pressures, f);
+    for (i = 0; i < TWIN_FMU_COUNT; ++i) {
+        const double *fi = f + 3 * i, *n = twin_fmu_normals + 3 * i;
+        const double *t1 = twin_fmu_tangents + 6 * i, *t2 = t1 + 3;
+        double *xi = wk->start + i * TWIN_FMU_SIZE;
+        xi[0] = (fi[0] * n[0] + fi[1] * n[1] + fi[2] * n[2]) / twin_fmu_scale;
+        for (j = 1; j < TWIN_FMU_SIZE; ++j) {
+            const double *t = j == 1 ? t1 : t2;
+            xi[j] = j < 3 ? (fi[0] * t[0] + fi[1] * t[1] + fi[2] * t[2]) / twin_fmu_scale : 0.0;
+        }
+    }
+    p.x = wk->start;
+    p.phi = twin_phi(&wk->fixture, wk->start);
+    p.kkt = 0.0;
+    p.min_supply_Pa = p.margin_N = 0.0;
+    p.converged = 1;
+    p.iterations = 0;
+    p.why = NULL;
+    p.pressures = pressures;
+    result = publish(inst, w, w_obj, &p, time_s);
+    inst->s.model.have_x = 0; /* the table's forces are no warm start for Eq. 14 */
+    if (!twin_fmu_hold_feasible)
+        return set_status(inst, TWIN_FMU_STATUS_INFEASIBLE, twin_fmu_hold_message, time_s);
+    return result;
+}
+
 fmu_status fmu_model_update(fmu_instance *inst, double time_s, double step_end_s)
 {
     work *wk = WORK(inst);
@@ -597,6 +690,8 @@ fmu_status fmu_model_update(fmu_instance *inst, double time_s, double step_end_s
         wk->arms[j].supply = v[FMU_VR_SUPPLY_PRESSURE];
     for (j = 0; j < 6; ++j)
         w_obj[j] = w[j] / twin_fmu_scale;
+    if ((int)v[FMU_VR_OBJECTIVE_KIND] == 3) /* hold: the baked setpoints, nothing solved */
+        return hold_step(inst, w, w_obj, time_s);
     converged = solve(inst, w_obj, &info, &iterations);
     if (info.status == TWIN_NOT_INTERIOR
         || (!converged && residual_N(wk->start, w_obj) > 1e-6 * load_norm_N(w))) {

@@ -56,5 +56,17 @@ FMU_INTERNAL extern const double twin_fmu_part_length;      /* L [m] (0: a ring)
 FMU_INTERNAL extern const double twin_fmu_arm_gravity[3];   /* the arms' gravity, no inputs */
 FMU_INTERNAL extern const twin_arm twin_fmu_arms[TWIN_FMU_COUNT];
 FMU_INTERNAL extern const char *const twin_fmu_clamp_names[TWIN_FMU_COUNT];
+/* objective_kind 3 (hold): the hold setpoints over the roll angle (twin/setpoints/fmu.py):
+ * count angles [rad] (increasing; periodic: a full turn), the set pressures (count x N) [Pa]
+ * and the forward twin's forces at them (count x N x 3) [N], the scenario's gravity at
+ * angle 0 (3), whether they hold every case, and the solve's message */
+FMU_INTERNAL extern const int twin_fmu_hold_count;
+FMU_INTERNAL extern const int twin_fmu_hold_periodic;
+FMU_INTERNAL extern const int twin_fmu_hold_feasible;
+FMU_INTERNAL extern const double twin_fmu_hold_angles[];
+FMU_INTERNAL extern const double twin_fmu_hold_pressures[];
+FMU_INTERNAL extern const double twin_fmu_hold_forces[];
+FMU_INTERNAL extern const double twin_fmu_hold_g0[3];
+FMU_INTERNAL extern const char *const twin_fmu_hold_message;
 
 #endif /* TWIN_FMU_OPTIMIZER_H */

@@ -13,6 +13,7 @@ check of the generator, not the page's numbers).
 from __future__ import annotations
 
 import argparse
+import tempfile
 import time
 from pathlib import Path
 
@@ -211,14 +212,30 @@ def draw_probability(points: list[dict], samples: int, path: Path) -> Path:
     twin_ax.plot(s, [p["peak_bar"] for p in points], "s-", color="C3", lw=1.0,
                  label="peak pressure")
     twin_ax.set_ylabel("peak set pressure [bar]", color="C3")
-    ax.set_title(f"hold-2t: {samples} samples (mu 0.32-0.48, mass +-5 %, centre of mass "
-                 "+-10 mm, regulator +-0.05 bar, angles +-0.2 deg)", fontsize=9)
+    ax.set_title(f"hold-2t, {samples} samples: mu 0.32-0.48, mass +-5 %, centre of mass "
+                 "+-10 mm,\nregulator +-0.05 bar, clamp angles +-0.2 deg", fontsize=9)
     lines = ax.get_legend_handles_labels()
     more = twin_ax.get_legend_handles_labels()
     ax.legend(lines[0] + more[0], lines[1] + more[1], loc="lower right", fontsize=8)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     return path
+
+
+def fmu_cosim(out_dir: Path) -> dict:
+    """hold-2t's optimizer FMU under objective_kind 3, co-simulated with the plant's roll."""
+    from ..fmu import build_optimizer_fmu
+    from ..fmu.cosim import run_cosim
+
+    path = build_optimizer_fmu(ROOT / "scenarios" / "hold-2t.toml", out_dir / "hold-2t.fmu")
+    r = run_cosim(path, ROOT / "fmu" / "plant.fmu", 10.0, 0.01,
+                  optimizer_values={"objective_kind": 3})
+    c = r.columns
+    return {"steps": r.steps, "feasible": int((c["feasible"] == 1).sum()),
+            "rows": len(r.time_s), "turn_deg": float(np.degrees(np.ptp(c["roll_angle"]))),
+            "peak_bar": float(c["max_pressure"].max() / BAR),
+            "min_margin_N": float(c["min_cone_margin"].min()),
+            "ms_per_step": 1e3 * r.wall_time_s / max(r.steps, 1)}
 
 
 def measure(samples: int = 2000, seed: int = 0, curve_samples: int = 1000,
@@ -232,6 +249,7 @@ def measure(samples: int = 2000, seed: int = 0, curve_samples: int = 1000,
         "hold_2t": hold_2t(samples, seed, step, rolls), "paper_15t": paper_15t(),
         "compliance": compliance(step),
         "curve": probability_curve(curve_samples, seed, step),
+        "fmu": fmu_cosim(Path(tempfile.mkdtemp(prefix="twin-setpoints-"))),
         "scenario_n": {"exact": exact, "explicit": explicit, "epsilon": 0.01, "beta": 1e-6,
                        "d": 8},
     }
