@@ -131,7 +131,7 @@ class Clamp(_Table):
     group: str | None = Field(None, description="Regulator group: clamps of a group share one "
                               "pressure (twin.setpoints)")
 
-    @field_validator("name")
+    @field_validator("name", "group")
     @classmethod
     def _printable(cls, name: str | None) -> str | None:
         return None if name is None else check_name(name)

@@ -33,10 +33,11 @@ from dataclasses import dataclass
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import Field, field_validator
 
 from ..errors import ScenarioError
 from ..forward.options import validate_table
+from ..validation import StrictTable
 
 Positive = Annotated[float, Field(strict=True, gt=0, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(strict=True, ge=0, allow_inf_nan=False)]
@@ -53,10 +54,8 @@ def _ordered(value):
     return value
 
 
-class HoldOptions(BaseModel):
+class HoldOptions(StrictTable):
     """What the setpoints must hold, and the uncertainties (all optional)."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     friction_safety: Annotated[float, Field(strict=True, ge=1, le=10, allow_inf_nan=False)] = Field(
         1.25, description="Every pad's cone use at most 1 / friction_safety [-]")
