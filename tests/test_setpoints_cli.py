@@ -66,6 +66,7 @@ def test_hold_from_solve_hold_and_monte_carlo(tmp_path, root):
     (["hold", "S", "--from-solve", "--workers", "2"], "--workers"),
     (["hold", "S", "--from-solve", "--monte-carlo", "0"], "--monte-carlo"),
     (["solve", "S", "--schedule"], "--schedule"),
+    (["hold", "S", "--from-solve", "--monte-carlo", "2", "--table", "x.csv"], "--table"),
 ])
 def test_argument_errors(root, argv, field, capsys):
     argv = [a if a != "S" else str(root / "scenarios" / "experiment-2t.toml") for a in argv]

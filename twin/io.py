@@ -578,6 +578,7 @@ _PER_VERB = {
     "reproduce": {"out": ("--out", "file", ()), "figures_dir": ("--figures-dir", "folder", ())},
     "record": {"screenshots": ("--screenshots", "folder", ())},
     "fmu cross-check": {"output": ("-o", "folder", ())},
+    "hold": {"table": ("--table", "file", (".parquet",))},  # twin.setpoints' Monte Carlo
 }
 _INPUTS = ("scenario", "study", "experiment", "optimizer", "plant", "fmu", "fmus")
 

@@ -287,17 +287,16 @@ class MonteCarloResult:
 
     def write_failed(self, path) -> str:
         """The failed samples and the worst one (column ``worst``) as a Parquet table."""
-        from pathlib import Path
+        from ..io import atomic_output
 
         table = self.failed.copy()
         worst = int(self.worst["sample"])
         if worst not in set(table["sample"]):
             table = pd.concat([table, self.table[self.table["sample"] == worst]])
         table["worst"] = table["sample"] == worst
-        target = Path(path)
-        target.parent.mkdir(parents=True, exist_ok=True)
-        table.reset_index(drop=True).to_parquet(target, index=False)
-        return str(target)
+        with atomic_output(path) as tmp:  # the project's output rules: whole or not at all
+            table.reset_index(drop=True).to_parquet(tmp, index=False)
+        return str(path)
 
 
 def _chunks(table: pd.DataFrame, size: int):
