@@ -389,7 +389,8 @@ def test_step_sizes_and_communication_points_are_checked(fmus, key):
 
 @pytest.mark.parametrize("key", ["paper2", "paper3"])
 def test_bounds_are_declared(fmus, key):
-    """min/max: mu in (0, 3], objective_kind 0..2, part_mass >= 0, max_iterations >= 1, ..."""
+    """min/max: mu in (0, 3], objective_kind 0..3 (3: hold), part_mass >= 0, max_iterations
+    >= 1, ..."""
     md = read_model_description(str(fmus[key]))
     v = {x.name: x for x in md.modelVariables}
 
@@ -398,7 +399,7 @@ def test_bounds_are_declared(fmus, key):
         return (None if x.min is None else float(x.min), None if x.max is None else float(x.max))
 
     assert bounds("mu") == (2.2250738585072014e-308, 3.0)
-    assert bounds("objective_kind") == (0.0, 2.0)
+    assert bounds("objective_kind") == (0.0, 3.0)
     assert bounds("part_mass") == (0.0, None) and bounds("gravity_magnitude") == (0.0, None)
     assert bounds("max_iterations") == (1.0, None)
     assert bounds("supply_pressure")[0] > 0 and bounds("tolerance")[0] > 0

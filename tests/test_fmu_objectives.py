@@ -137,17 +137,18 @@ def test_paper_limited_over_capacity_is_infeasible_and_logged_once(fmus, paper):
 
 
 def test_bad_objective_kind_names_itself(fmus):
-    """objective_kind = 3: status 2 on every step and a message naming the parameter."""
+    """objective_kind = 4 (3 is hold, twin.setpoints): status 2 on every step and a message
+    naming the parameter."""
     slave = Slave(fmus[2], "kind")
     try:
         slave.enter_initialization(0.0, 1e9)
-        slave.set({"objective_kind": 3})
+        slave.set({"objective_kind": 4})
         slave.exit_initialization()
         slave.do_step(0.0, H)
         status, = slave.getter(["status"])()
         assert status == STATUS_BAD_INPUT
-        assert any("parameter objective_kind must be 0 (paper), 1 (paper-limited) or 2"
-                   in m for _, m in slave.messages)
+        assert any("parameter objective_kind must be 0 (paper), 1 (paper-limited), 2 "
+                   "(min-pressure) or 3 (hold)" in m for _, m in slave.messages)
         slave.set({"objective_kind": 2})
         slave.do_step(H, H)
         assert slave.getter(["status"])()[0] == 0
