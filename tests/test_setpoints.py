@@ -10,7 +10,7 @@ from twin.arm import FixtureArms
 from twin.errors import ScenarioError
 from twin.forward import forward_fixture, forward_options, hold, solve_forward
 from twin.forward.newton import follow
-from twin.setpoints import hold_spec, solve_setpoints
+from twin.setpoints import hold_spec, solve_setpoints, with_tolerance
 from twin.setpoints.cases import hold_cases, roll_angles_deg
 from twin.setpoints.model import linear_stick
 from twin.setpoints.program import BACKOFF
@@ -210,7 +210,7 @@ def test_supply_binds_and_the_least_supply_holds(paper):
     assert r.pressures_Pa.max() == pytest.approx(least, rel=1e-5)
     again = solve_setpoints(paper, position_tolerance_m=0.025, supply_pressure_Pa=1.01 * least)
     assert again.feasible
-    h = hold(paper, again.pressures_Pa)
+    h = hold(with_tolerance(paper, 0.025), again.pressures_Pa)  # the verdict at 25 mm
     assert h.held and set(h.states) == {"stick"} and h.cone_use.max() <= 0.8 * (1 + 1e-6)
 
 
@@ -289,3 +289,14 @@ def test_hold_options_errors(experiment):
         with pytest.raises(ScenarioError) as err:
             hold_spec(experiment.updated({"hold": change}), arms)
         assert err.value.field == field
+
+
+def test_a_joint_beyond_its_travel_is_not_held(experiment):
+    """A swing travel that ends where the sticking equilibrium's swing already is (0.1 mrad of
+    closing travel): the setpoints are refused (binding: travel), naming the joints."""
+    tight = experiment.updated({"arm": {"swing_limits_rad": [-0.5, 0.0001]}})
+    r = solve_setpoints(tight, roll=False)
+    free = solve_setpoints(experiment, roll=False)
+    assert free.feasible
+    assert not r.feasible and r.binding_constraint == "travel" and "swing" in r.message
+    assert hold(tight, r.pressures_Pa).verdict == "end_stop"  # the forward twin agrees

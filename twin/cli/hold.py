@@ -93,6 +93,9 @@ def run(args: argparse.Namespace) -> int:
             return EXIT_INFEASIBLE
         pressures, label = held.pressures_Pa, "hold setpoints"
         print(f"{scenario.name}: the hold setpoints ({held.message})")
+        from ..setpoints import with_tolerance  # checked at the tolerance they are for
+
+        scenario = with_tolerance(scenario, held.position_tolerance_m)
     elif args.from_solve:
         outcome = _from_solve(scenario, args.objective)
         if not outcome.feasible:

@@ -15,7 +15,7 @@ Modules, one idea each: :mod:`.options` (``[hold]``), :mod:`.cases`, :mod:`.grou
 (the re-linearisation), :mod:`.result`.
 """
 
-from .options import HoldOptions, HoldSpec, hold_options, hold_spec
+from .options import HoldOptions, HoldSpec, hold_options, hold_spec, with_tolerance
 from .result import Compliance, SetpointResult
 from .solve import solve_setpoints
 
@@ -27,4 +27,5 @@ __all__ = [
     "hold_options",
     "hold_spec",
     "solve_setpoints",
+    "with_tolerance",
 ]

@@ -25,10 +25,14 @@ TEMPLATE = "setpoints/setpoints.md.j2"
 SAFETIES = (1.0, 1.05, 1.1, 1.15, 1.2, 1.25, 1.3, 1.4, 1.5)
 
 
-def _check(scenario, pressures, arms):
-    """The forward twin at the pressures on the static load: a row of the table."""
+def _check(scenario, pressures, arms, tolerance_m=None):
+    """The forward twin at the pressures on the static load: a row of the table (its verdict
+    at ``tolerance_m`` when given: the tolerance the setpoints are for)."""
     from ..forward import hold
+    from .options import with_tolerance
 
+    if tolerance_m is not None:
+        scenario = with_tolerance(scenario, tolerance_m)
     r = hold(scenario, pressures, arms=arms)
     return {
         "held": bool(r.held), "verdict": getattr(r, "verdict", "held" if r.held else "not held"),
@@ -147,12 +151,12 @@ def paper_15t() -> dict:
         r = solve_setpoints(scenario, position_tolerance_m=tol)
         entry = _summary(r)
         arms = FixtureArms.from_scenario(scenario)
-        entry["check"] = _check(scenario, r.pressures_Pa, arms)
+        entry["check"] = _check(scenario, r.pressures_Pa, arms, tol)
         if not r.feasible and r.binding_constraint == "supply":
             again = solve_setpoints(scenario, position_tolerance_m=tol,
                                     supply_pressure_Pa=1.01 * r.min_supply_pressure_Pa)
             entry["at_least_supply"] = {"feasible": again.feasible,
-                                        **_check(scenario, again.pressures_Pa, arms)}
+                                        **_check(scenario, again.pressures_Pa, arms, tol)}
         out[key] = entry
     return out
 

@@ -10,7 +10,8 @@ one worker, on a process pool and on Dask.
 
 A chunk is evaluated batched (:mod:`.sticking`: every sample's touch and sticking equilibrium,
 its clamps at their own angles). A sample is **held** on that fast path when its every pad
-sticks at the sample's mu, its largest pad displacement is within the position tolerance, and
+sticks at the sample's mu, its largest pad displacement is within the position tolerance, every
+joint is within its travel, and
 the load scaled by 1 -+ ``verdict_margin`` is still held by the same compliant fixture with
 every pad inside its cone (so the load share 1 lies inside the admissible interval with that
 margin to spare: the linear stick model's forces at those loads are statically admissible).
@@ -148,6 +149,10 @@ def _fast_path(scenario, arms, fopts, pressures, table, tolerance_m, margin):
     B = st.fixture.B.reshape(S, N, 3, 6)
     disp = np.linalg.norm(np.einsum("smkj,sj->smk", B, states.d), axis=-1).max(axis=1)
     ok = states.converged & (use.max(axis=1) <= 1.0) & (disp <= tolerance_m)
+    if ok.any():  # every joint within its travel (else the forward twin has a stop to model)
+        from .travel import beyond_travel
+
+        ok &= ~beyond_travel(st, states).any(axis=(1, 2))
     if ok.any() and margin > 0:  # the load share 1 -+ margin: still inside the cones?
         model = linear_stick(st, states, p, p)
         for sign in (1.0, -1.0):
@@ -160,7 +165,8 @@ def _full(scenario, arms, pressures, row, tolerance_m):
     """One sample through the full forward twin: (held, verdict, largest cone use, displacement)."""
     from ..forward import hold
 
-    changes = {"fixture.mu": float(row["mu"])}
+    changes = {"fixture.mu": float(row["mu"]),
+               "forward.position_tolerance_m": float(tolerance_m)}
     if scenario.load.gravity_mps2 is not None and np.isfinite(row["mass_kg"]):
         changes["part.mass_kg"] = float(row["mass_kg"])
         changes["part.center_of_mass_m"] = [float(row[f"com_{a}_m"]) for a in "xyz"]
@@ -176,11 +182,7 @@ def _full(scenario, arms, pressures, row, tolerance_m):
 
     r = hold(sample, np.maximum(pressures + errors, 0.0),
              arms=turned_arms(sample, arms, sample.angles_deg))
-    verdict = getattr(r, "verdict", None)
-    if verdict is None:  # before the honest verdicts: held within the position tolerance
-        verdict = ("held" if r.held and r.pad_displacement_m <= tolerance_m
-                   else ("moved" if r.held else "not_held"))
-    return verdict == "held", verdict, float(np.max(r.cone_use)), float(r.pad_displacement_m)
+    return r.verdict == "held", r.verdict, float(np.max(r.cone_use)), float(r.pad_displacement_m)
 
 
 def evaluate_chunk(job: ChunkJob) -> pd.DataFrame:

@@ -192,3 +192,14 @@ def hold_spec(scenario, arms, **overrides) -> HoldSpec:
         regulator_error_Pa=o.regulator_error_Pa, angle_error_deg=o.angle_error_deg,
         distribution=o.distribution, nominal_mu=mu,
     )
+
+
+def with_tolerance(scenario, tolerance_m: float):
+    """The scenario whose forward check (``twin.hold``'s verdict) uses the position tolerance
+    the setpoints were designed for: ``[forward] position_tolerance_m`` set to it (the same
+    scenario when it already is)."""
+    if scenario.forward.get("position_tolerance_m") == tolerance_m or (
+            "position_tolerance_m" not in scenario.forward
+            and tolerance_m == DEFAULT_POSITION_TOLERANCE_M):
+        return scenario
+    return scenario.updated({"forward.position_tolerance_m": float(tolerance_m)})

@@ -55,7 +55,8 @@ class SetpointResult:
         feasible: The setpoints hold every case within the supply.
         message: What was found, or what binds.
         binding_case: The case that decides the peak pressure (or the one that cannot be held).
-        binding_constraint: "friction", "position" or "supply" (what binds there).
+        binding_constraint: "friction", "position", "supply", "travel" or "min_pressure"
+            (what binds there).
         friction_safety, position_tolerance_m: The demands.
         supply_pressure_Pa: The supply (the least of the clamps') [Pa].
         min_supply_pressure_Pa: The least supply that holds every case (the least peak) [Pa],

@@ -310,6 +310,9 @@ def solve_setpoints(scenario, *, schedule: bool = False, motion=None, arms=None,
     forces, use, disp = _outputs(s, st, states)
     supply = float(s.spec.supply_Pa.min())
     feasible = tau * BAR <= supply * (1 + 1e-12)
+    from .travel import beyond_travel, travel_words
+
+    beyond = travel_words(beyond_travel(st, states), s.arms.names, s.cases.names)
     case, pad, kind = binding if binding is not None else (None, None, None)
     case_name = None if case is None else s.cases.names[case]
     if tau <= s.lower_bar.max() * (1 + 1e-9):
@@ -330,6 +333,11 @@ def solve_setpoints(scenario, *, schedule: bool = False, motion=None, arms=None,
                    f"case {case_name!r} needs a peak of {tau:.4f} bar; the least supply that "
                    f"holds every case is {tau:.4f} bar (the setpoints below hold at it: every "
                    f"pad sticks, at most {100 / s.spec.friction_safety:.1f} % of its cone)")
+    if beyond:  # a joint beyond its travel: that swing would sit at its end stop, not held
+        feasible, kind = False, "travel"
+        message = (f"the setpoints need joints beyond their travel ({'; '.join(beyond[:3])}"
+                   + (f"; {len(beyond) - 3} more cases" if len(beyond) > 3 else "")
+                   + "): not held (the swings would sit at their end stops)")
     schedule_Pa = None
     if schedule:
         G = len(s.group_names)
