@@ -102,7 +102,9 @@ def test_the_bracket_contains_the_boundary_found_at_five_times_the_check_rate(ro
     (1000 Hz) overlap within one bracket width: the verdict does not hang on the check rate."""
     base = twin.load_scenario(root / "scenarios" / "roll-2t.toml").updated(
         {"motion.turn_deg": 30.0, "motion.settle_s": 0.5,
-         "pneumatics.valve_C_m3_per_s_Pa": 0.5e-8})
+         "pneumatics.valve_C_m3_per_s_Pa": 0.5e-8,
+         # the optimizer's targets with a 2 bar squeeze (roll-2t rolls on hold setpoints)
+         "pneumatics.objective": "paper", "pneumatics.squeeze_Pa": 2e5})
     brackets = []
     for check in (None, 1000.0):
         case = base if check is None else base.updated({"pneumatics.check_Hz": check})

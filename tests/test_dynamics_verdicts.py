@@ -18,7 +18,10 @@ from twin.dynamics.profile import build_profile
 
 @pytest.fixture(scope="module")
 def rolling(root):
-    return twin.load_scenario(root / "scenarios" / "roll-2t.toml")
+    # the optimizer's targets with roll-2t's former 2 bar squeeze (roll-2t itself rolls on
+    # hold setpoints, twin.setpoints)
+    return twin.load_scenario(root / "scenarios" / "roll-2t.toml").updated(
+        {"pneumatics.objective": "paper", "pneumatics.squeeze_Pa": 2e5})
 
 
 @pytest.fixture(scope="module")
@@ -111,9 +114,9 @@ def test_setpoints_above_the_supply_are_said_in_bar(short, capsys):
     (["--accel", "1e-300"], "motion.accel_deg_per_s2"),
     (("settle_s = 1.0", "settle_s = 1e300"), "motion.settle_s"),
     (("jerk_deg_per_s3 = 40.0", "jerk_deg_per_s3 = 1e-300"), "motion.jerk_deg_per_s3"),
-    (("squeeze_Pa = 2.0e5", "squeeze_Pa = 2.0e5\nsupply_pressure_Pa = 1e300"),
+    (("\n[pneumatics]\n", "\n[pneumatics]\nsupply_pressure_Pa = 1e300\n"),
      "pneumatics.supply_pressure_Pa"),
-    (("squeeze_Pa = 2.0e5", "squeeze_Pa = 2.0e5\nvalve_C_m3_per_s_Pa = 1e300"),
+    (("\n[pneumatics]\n", "\n[pneumatics]\nvalve_C_m3_per_s_Pa = 1e300\n"),
      "pneumatics.valve_C_m3_per_s_Pa"),
 ])
 def test_values_outside_the_solvers_range_exit_2_naming_the_field(root, tmp_path, capsys,

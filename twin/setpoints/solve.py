@@ -476,8 +476,13 @@ def _infeasible(s: Setup, it: Iterate, status: str, t0: float) -> SetpointResult
         "schedule_angles_deg": s.schedule_angles_deg}
     free = program(s, it.model, it.x, capped=False, position=False)
     if free.x is not None:
-        delta, x, case = least_displacement(s, linearise_at(s, free.x, it.states))
-        factor, rest = (wrist_stiffness_factor(s, it, delta, x) if delta is not None
+        start = linearise_at(s, free.x, it.states)
+        delta, x, case = least_displacement(s, start)
+        if delta is None:  # the program did not solve: the friction's own answer, an upper bound
+            _, _, shown = _outputs(s, start.stacked, start.states)
+            delta, x = float(shown.max()), free.x
+            case = int(np.argmax(shown.max(axis=1)))
+        factor, rest = (wrist_stiffness_factor(s, it, delta, x) if delta > 0
                         else (None, float("nan")))
         stiffness = None
         if factor is not None:
