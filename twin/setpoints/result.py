@@ -164,7 +164,8 @@ class SetpointResult:
 
     def lines(self) -> list[str]:
         """What ``twin solve --objective hold`` prints, every number with its unit."""
-        head = (f"{self.scenario.name}: hold setpoints for {len(self.case_names)} cases "
+        count = len(self.case_names)
+        head = (f"{self.scenario.name}: hold setpoints for {count} case{'s' * (count != 1)} "
                 f"(friction safety {self.friction_safety:g} at mu = {self.mu:g}, position "
                 f"tolerance {1e3 * self.position_tolerance_m:g} mm)")
         out = [head, self.message]

@@ -329,10 +329,14 @@ def solve_setpoints(scenario, *, schedule: bool = False, motion=None, arms=None,
             message += f"; the peak is set by {kind} at {s.arms.names[pad]} in case {case_name!r}"
     else:
         kind = "supply"
+        rated = float(rated_bar(s).min())
         message = (f"no pressures within the {supply / BAR:.3f} bar supply hold every case: "
                    f"case {case_name!r} needs a peak of {tau:.4f} bar; the least supply that "
                    f"holds every case is {tau:.4f} bar (the setpoints below hold at it: every "
-                   f"pad sticks, at most {100 / s.spec.friction_safety:.1f} % of its cone)")
+                   f"pad sticks, at most {100 / s.spec.friction_safety:.1f} % of its cone)"
+                   + (f"; that is above the cylinders' {rated:g} bar rating: larger bores "
+                      "([arm] bore_m) or a longer lever ([arm] lever_ratio) would lower it"
+                      if tau > rated * (1 + 1e-12) else ""))
     if beyond:  # a joint beyond its travel: that swing would sit at its end stop, not held
         feasible, kind = False, "travel"
         message = (f"the setpoints need joints beyond their travel ({'; '.join(beyond[:3])}"
