@@ -3,7 +3,8 @@
     python benchmarks/setpoint_speed.py [--repeats 10] [--samples 2000] [--quick]
 
 Each against a baseline in the same run (a shared machine's timings are noisy; the ratios are
-what carries over):
+what carries over), by :func:`twin.setpoints.document.speeds` (docs/setpoints.md shows the
+same measurements):
 
 - **static** setpoint solve, 8 clamps, one case (experiment-2t; aim <= 10 ms), against one
   forward solve of the forward twin at the answer (``twin.forward.solve_forward``);
@@ -19,43 +20,16 @@ what carries over):
 from __future__ import annotations
 
 import argparse
-import time
-from pathlib import Path
 
-import numpy as np
+from twin.setpoints.document import speeds
 
-import twin
-from twin.arm import FixtureArms
-from twin.arm.compliance import actuator_torque_Nm
-from twin.forward import forward_fixture, forward_options, hold, solve_forward
-from twin.setpoints import solve_setpoints
-from twin.setpoints.montecarlo import ChunkJob, _arms, _full, draw_samples, evaluate_chunk
-from twin.setpoints.options import hold_spec
-
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
-AIMS = {"static": 10.0, "roll": 100.0}  # ms
+AIMS_MS = {"static": 10.0, "roll": 100.0}
 AIM_SAMPLES_PER_S = 1000.0
 
 
-def _times(fn, repeats: int) -> np.ndarray:
-    fn()  # warm-up
-    out = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - start)
-    return 1e3 * np.array(out)
-
-
-def _forward(scenario, arms, pressures, wrench=None, gravity=None):
-    options = forward_options(scenario)
-    fx = forward_fixture(scenario, arms, actuator_torque_Nm(arms.arrays, pressures), wrench,
-                         gravity, options)
-    return lambda: solve_forward(fx, options)
-
-
-def _verdict(ms: float, aim: float) -> str:
-    return f"{'meets' if ms <= aim else 'misses'} the {aim:g} ms aim"
+def _verdict(value: float, aim: float, unit: str, at_most: bool = True) -> str:
+    meets = value <= aim if at_most else value >= aim
+    return f"{'meets' if meets else 'misses'} the {aim:g} {unit} aim"
 
 
 def main() -> None:
@@ -65,56 +39,25 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="3 repeats, 200 samples (CI)")
     args = parser.parse_args()
     repeats, samples = (3, 200) if args.quick else (args.repeats, args.samples)
-
-    static = twin.load_scenario(SCENARIOS / "experiment-2t.toml")
-    arms = FixtureArms.from_scenario(static)
-    answer = solve_setpoints(static, arms=arms)
-    solve_ms = _times(lambda: solve_setpoints(static, arms=arms), repeats)
-    one_ms = _times(_forward(static, arms, answer.pressures_Pa), repeats)
-    print(f"static setpoint solve, 8 clamps, 1 case, {repeats} repeats (median): "
-          f"{np.median(solve_ms):.1f} ms ({_verdict(np.median(solve_ms), AIMS['static'])}); "
-          f"one forward solve {np.median(one_ms):.2f} ms: the solve costs "
-          f"{np.median(solve_ms) / np.median(one_ms):.1f} forward solves "
-          f"({answer.rounds} re-linearisations)")
-
-    rolled = twin.load_scenario(SCENARIOS / "hold-2t.toml")
-    arms2 = FixtureArms.from_scenario(rolled)
-    answer = solve_setpoints(rolled, arms=arms2)
-    cases = answer.extra["setup"].cases
-    roll_ms = _times(lambda: solve_setpoints(rolled, arms=arms2), max(repeats // 2, 1))
-    per_case = [_forward(rolled, arms2, answer.pressures_Pa, cases.wrench_N[k],
-                         cases.gravity_mps2[k]) for k in range(cases.count)]
-    start = time.perf_counter()
-    for fn in per_case:
-        fn()
-    naive_ms = 1e3 * (time.perf_counter() - start)
-    angles = len(cases.roll_angles_deg)
-    print(f"roll setpoint solve, 8 clamps, {angles} angles ({cases.count} cases): "
-          f"{np.median(roll_ms):.0f} ms ({_verdict(np.median(roll_ms), AIMS['roll'])}); the "
-          f"forward twin once per case at the answer {naive_ms:.0f} ms: ratio "
-          f"{np.median(roll_ms) / naive_ms:.2f} ({answer.rounds} re-linearisations)")
-
-    spec = hold_spec(rolled, arms2)
-    table = draw_samples(rolled, spec, samples, seed=0)
-    job = ChunkJob(rolled, answer.pressures_Pa, table, spec.position_tolerance_m, 0.02)
-    start = time.perf_counter()
-    out = evaluate_chunk(job)
-    batched_s = time.perf_counter() - start
-    fast = int((out["path"] == "stick").sum())
-    few = min(20, samples)
-    arms_mc = _arms(rolled)
-    start = time.perf_counter()
-    for k in range(few):
-        _full(rolled, arms_mc, answer.pressures_Pa, table.iloc[k], spec.position_tolerance_m)
-    per_sample_s = (time.perf_counter() - start) / few
-    rate = samples / batched_s
-    print(f"Monte Carlo, one core: {samples} samples in {batched_s:.2f} s = {rate:.0f} samples/s "
-          f"({'meets' if rate >= AIM_SAMPLES_PER_S else 'misses'} the "
-          f"{AIM_SAMPLES_PER_S:g}/s aim; {fast} on the batched stick path); twin.hold per "
-          f"sample {1e3 * per_sample_s:.1f} ms = {1 / per_sample_s:.0f} samples/s: "
-          f"{rate * per_sample_s:.1f} x faster")
-    h = hold(rolled, answer.pressures_Pa, arms=arms2)
-    assert h.held  # the answer holds in the forward twin
+    s = speeds(repeats, samples)
+    core = "compiled core" if s["native"] else "numpy (no compiled sticking solve in this build)"
+    print(f"sticking solve: {core}")
+    ms = 1e3 * s["static_s"]
+    print(f"static setpoint solve, 8 clamps, 1 case: {ms:.1f} ms "
+          f"({_verdict(ms, AIMS_MS['static'], 'ms')}); one forward solve "
+          f"{1e3 * s['forward_s']:.2f} ms: the solve costs {s['static_s'] / s['forward_s']:.1f} "
+          f"forward solves ({s['static_rounds']} re-linearisations)")
+    ms = 1e3 * s["roll_s"]
+    print(f"roll setpoint solve, 8 clamps, {s['angles']} angles ({s['cases']} cases): "
+          f"{ms:.0f} ms ({_verdict(ms, AIMS_MS['roll'], 'ms')}); the forward twin once per case "
+          f"at the answer {1e3 * s['per_case_s']:.0f} ms: {s['per_case_s'] / s['roll_s']:.1f} x "
+          f"the solve ({s['roll_rounds']} re-linearisations)")
+    rate = s["mc_samples"] / s["mc_s"]
+    print(f"Monte Carlo, one core: {s['mc_samples']} samples in {s['mc_s']:.2f} s = {rate:.0f} "
+          f"samples/s ({_verdict(rate, AIM_SAMPLES_PER_S, 'samples/s', at_most=False)}; "
+          f"{s['mc_fast']} on the batched stick path); twin.hold per sample "
+          f"{1e3 * s['per_sample_s']:.1f} ms = {1 / s['per_sample_s']:.0f} samples/s: "
+          f"{rate * s['per_sample_s']:.1f} x faster")
 
 
 if __name__ == "__main__":

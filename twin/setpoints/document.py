@@ -242,6 +242,71 @@ def fmu_cosim(out_dir: Path) -> dict:
             "ms_per_step": 1e3 * r.wall_time_s / max(r.steps, 1)}
 
 
+def speeds(repeats: int = 10, samples: int = 2000) -> dict:
+    """The benchmark's measurements (benchmarks/setpoint_speed.py prints the same), each
+    against its baseline in the same run."""
+    import twin
+
+    from ..arm import FixtureArms
+    from ..arm.compliance import actuator_torque_Nm
+    from ..forward import forward_fixture, forward_options, hold, solve_forward
+    from . import native
+    from .montecarlo import ChunkJob, _full, draw_samples, evaluate_chunk
+    from .montecarlo import _arms as mc_arms
+    from .options import hold_spec
+    from .solve import solve_setpoints
+
+    def times(fn, count):
+        fn()
+        out = []
+        for _ in range(count):
+            t0 = time.perf_counter()
+            fn()
+            out.append(time.perf_counter() - t0)
+        return float(np.median(out))
+
+    def forward(scenario, arms, pressures, wrench=None, gravity=None):
+        options = forward_options(scenario)
+        fx = forward_fixture(scenario, arms, actuator_torque_Nm(arms.arrays, pressures), wrench,
+                             gravity, options)
+        return lambda: solve_forward(fx, options)
+
+    static = twin.load_scenario(ROOT / "scenarios" / "experiment-2t.toml")
+    arms = FixtureArms.from_scenario(static)
+    answer = solve_setpoints(static, arms=arms)
+    out = {"native": native.available(),
+           "static_s": times(lambda: solve_setpoints(static, arms=arms), repeats),
+           "forward_s": times(forward(static, arms, answer.pressures_Pa), repeats),
+           "static_rounds": answer.rounds}
+    rolled = twin.load_scenario(ROOT / "scenarios" / "hold-2t.toml")
+    arms2 = FixtureArms.from_scenario(rolled)
+    answer = solve_setpoints(rolled, arms=arms2)
+    cases = answer.extra["setup"].cases
+    out["roll_s"] = times(lambda: solve_setpoints(rolled, arms=arms2), max(repeats // 3, 1))
+    per_case = [forward(rolled, arms2, answer.pressures_Pa, cases.wrench_N[k],
+                        cases.gravity_mps2[k]) for k in range(cases.count)]
+    t0 = time.perf_counter()
+    for fn in per_case:
+        fn()
+    out.update(per_case_s=time.perf_counter() - t0, cases=cases.count,
+               angles=len(cases.roll_angles_deg), roll_rounds=answer.rounds)
+    spec = hold_spec(rolled, arms2)
+    table = draw_samples(rolled, spec, samples, seed=0)
+    job = ChunkJob(rolled, answer.pressures_Pa, table, spec.position_tolerance_m, 0.02)
+    t0 = time.perf_counter()
+    result = evaluate_chunk(job)
+    out.update(mc_s=time.perf_counter() - t0, mc_samples=samples,
+               mc_fast=int((result["path"] == "stick").sum()))
+    few = min(20, samples)
+    marms = mc_arms(rolled)
+    t0 = time.perf_counter()
+    for k in range(few):
+        _full(rolled, marms, answer.pressures_Pa, table.iloc[k], spec.position_tolerance_m)
+    out["per_sample_s"] = (time.perf_counter() - t0) / few
+    assert hold(rolled, answer.pressures_Pa, arms=arms2).held
+    return out
+
+
 def measure(samples: int = 2000, seed: int = 0, curve_samples: int = 1000,
             step: float | None = None, rolls: bool = True) -> dict:
     """Every number of the page."""
@@ -254,6 +319,7 @@ def measure(samples: int = 2000, seed: int = 0, curve_samples: int = 1000,
         "compliance": compliance(step),
         "curve": probability_curve(curve_samples, seed, step),
         "fmu": fmu_cosim(Path(tempfile.mkdtemp(prefix="twin-setpoints-"))),
+        "speed": speeds(3 if step is not None else 10, 200 if step is not None else samples),
         "scenario_n": {"exact": exact, "explicit": explicit, "epsilon": 0.01, "beta": 1e-6,
                        "d": 8},
     }
@@ -273,11 +339,24 @@ def main(argv=None) -> int:
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--out", default=str(ROOT / "docs" / "setpoints.md"))
     parser.add_argument("--figures", default=str(ROOT / "docs" / "figures"))
+    parser.add_argument("--numbers", default=None, metavar="NUMBERS.json",
+                        help="also keep every number measured in this JSON")
+    parser.add_argument("--reuse", default=None, metavar="NUMBERS.json",
+                        help="take the numbers of an earlier run and measure the speeds again")
     args = parser.parse_args(argv)
-    if args.quick:
+    import json
+
+    if args.reuse:
+        numbers = json.loads(Path(args.reuse).read_text())
+        numbers["speed"] = speeds(10, numbers["samples"])
+    elif args.quick:
         numbers = measure(40, args.seed, 20, step=45.0, rolls=False)
     else:
         numbers = measure(args.samples, args.seed, args.curve_samples)
+    if args.numbers:
+        from ..io import write_json
+
+        write_json(args.numbers, numbers)
     figure = draw_probability(numbers["curve"], numbers["curve_samples"],
                               Path(args.figures) / "setpoints_probability.png")
     from ..io import atomic_write_text
