@@ -128,8 +128,10 @@ class Clamp(_Table):
     name: str | None = Field(None, description="Name (default clamp_<number>), unique")
     radius_deviation_m: Length = Field(0.0, description="Local radius deviation at this clamp [m]")
     arm: dict[str, Any] = Field(default_factory=dict, description="Arm parameters for this clamp")
+    group: str | None = Field(None, description="Regulator group: clamps of a group share one "
+                              "pressure (twin.setpoints)")
 
-    @field_validator("name")
+    @field_validator("name", "group")
     @classmethod
     def _printable(cls, name: str | None) -> str | None:
         return None if name is None else check_name(name)
@@ -211,6 +213,10 @@ class Scenario(_Table):
     )
     pneumatics: dict[str, Any] = Field(
         default_factory=dict, description="Valves, chambers, controller (twin.dynamics validates)"
+    )
+    hold: dict[str, Any] = Field(
+        default_factory=dict, description="What the pressure setpoints hold (twin.setpoints "
+        "validates it)"
     )
 
     @model_validator(mode="after")

@@ -14,7 +14,7 @@ import argparse
 
 from . import EXIT_INFEASIBLE, EXIT_OK
 
-OBJECTIVE_NAMES = ("paper", "paper-limited", "min-pressure")
+OBJECTIVE_NAMES = ("paper", "paper-limited", "min-pressure", "hold")
 
 
 def add_parser(subparsers) -> None:
@@ -35,12 +35,15 @@ def add_parser(subparsers) -> None:
                         "(default: off)")
     p.add_argument("--objective", choices=OBJECTIVE_NAMES, default=None,
                    help="with --from-solve: the optimizer's objective (default: the "
-                   "scenario's [objective] kind)")
+                   "scenario's [objective] kind); hold: the hold setpoints (twin.setpoints)")
     p.add_argument("--json", metavar="OUT.json",
                    help="write the result as JSON (verdict, lambda_min, lambda_max, "
                    "joints_at_stop, ...; default: none)")
     p.add_argument("--rrd", metavar="PATH.rrd",
                    help="also write a Rerun recording (default: none)")
+    from .hold_setpoints import add_monte_carlo_arguments
+
+    add_monte_carlo_arguments(p)
     p.set_defaults(run=run)
 
 
@@ -76,8 +79,24 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     if args.objective and not args.from_solve:
         raise ScenarioError("--objective", "applies to --from-solve only")
-    targets = chambers = None
-    if args.from_solve:
+    from .hold_setpoints import check_monte_carlo_arguments
+
+    check_monte_carlo_arguments(args)
+    targets = chambers = held = None
+    label = "the set pressures"
+    if args.from_solve and args.objective == "hold":  # the hold setpoints (twin.setpoints)
+        from .hold_setpoints import setpoints
+
+        held = setpoints(scenario)
+        if held.pressures_Pa is None:
+            print(f"{scenario.name}: no hold setpoints: {held.message}")
+            return EXIT_INFEASIBLE
+        pressures, label = held.pressures_Pa, "hold setpoints"
+        print(f"{scenario.name}: the hold setpoints ({held.message})")
+        from ..setpoints import with_tolerance  # checked at the tolerance they are for
+
+        scenario = with_tolerance(scenario, held.position_tolerance_m)
+    elif args.from_solve:
         outcome = _from_solve(scenario, args.objective)
         if not outcome.feasible:
             print(f"{scenario.name}: the optimizer cannot hold the load, so there are no "
@@ -85,6 +104,7 @@ def run(args: argparse.Namespace) -> int:
             return EXIT_INFEASIBLE
         pressures = outcome.statics.pressure_Pa
         chambers, targets = outcome.statics.chamber, outcome.result.forces_N
+        label = f"{outcome.objective_kind} optimizer"
         print(f"{scenario.name}: the optimizer's pressures ({outcome.objective_kind} objective)")
     else:
         pressures = parse_pressures_bar(args.pressures_bar, scenario.count)
@@ -92,9 +112,24 @@ def run(args: argparse.Namespace) -> int:
     print(hold_table(result))
     for line in hold_lines(result):
         print(line)
+    data = result.to_dict()
+    if held is not None:  # the setpoint solve's own fields (objective_kind "hold", cases, ...)
+        data["setpoints"] = held.to_dict()
+    runs = []
+    if args.monte_carlo:
+        from .hold_setpoints import monte_carlo_json, run_monte_carlo
+
+        runs = run_monte_carlo(args, scenario, pressures, label)
+        data["monte_carlo"] = monte_carlo_json(runs[0])
+        if len(runs) > 1:
+            data["monte_carlo_beside"] = [monte_carlo_json(r) for r in runs[1:]]
     if args.json:
-        write_json(args.json, result.to_dict())
-    if args.rrd:
+        write_json(args.json, data)
+    if args.rrd and held is not None:  # the setpoint solve's recording, with the Monte Carlo
+        from ..record.setpoints import record_setpoints
+
+        print(f"recording: {record_setpoints(args.rrd, held, runs)}")
+    elif args.rrd:
         from ..record.hold import record_hold
 
         print(f"recording: {record_hold(args.rrd, result)}")

@@ -37,6 +37,14 @@ def add_parser(subparsers) -> None:
     p.add_argument("--turn", type=float, metavar="DEG",
                    help="roll angle [deg], up to 3600 (default: the scenario's [motion] "
                    "turn_deg, else 360)")
+    p.add_argument("--objective", default=None,
+                   choices=("paper", "paper-limited", "min-pressure", "hold"),
+                   help="the controller's setpoints: the optimizer re-solved (default: the "
+                   "scenario's [pneumatics] objective, else its [objective] kind), or hold: the "
+                   "hold setpoints as the feedforward, no squeeze (twin.setpoints)")
+    p.add_argument("--schedule", action="store_true",
+                   help="with --objective hold: the pressure schedule over the roll angle "
+                   "(default: constant setpoints)")
     p.add_argument("--csv", metavar="OUT.csv", help="write the time series (default: none)")
     p.add_argument("--json", metavar="OUT.json", help="write the verdict (default: none)")
     p.add_argument("--rrd", metavar="PATH.rrd",
@@ -63,7 +71,18 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     motion = {"rate_deg_per_s": args.rate, "accel_deg_per_s2": args.accel,
               "profile": args.profile, "turn_deg": args.turn}
-    result = roll(scenario, motion=motion, progress=not args.no_progress)
+    pneumatics, feedforward = {"objective": args.objective}, None
+    if args.schedule:  # the hold schedule as feedforward (twin.setpoints)
+        from ..arm import FixtureArms
+        from ..errors import ScenarioError
+        from ..setpoints.feedforward import roll_feedforward
+
+        if (args.objective or scenario.pneumatics.get("objective")) != "hold":
+            raise ScenarioError("--schedule", "applies to --objective hold only")
+        feedforward = roll_feedforward(scenario, FixtureArms.from_scenario(scenario),
+                                       motion=motion, schedule=True)
+    result = roll(scenario, motion=motion, pneumatics=pneumatics, feedforward=feedforward,
+                  progress=not args.no_progress)
     for line in result.lines():
         print(line)
     if args.csv:

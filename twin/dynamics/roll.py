@@ -158,7 +158,8 @@ def _grid(duration_s: float, cycle_s: float) -> tuple[int, int]:
     return cycles, max(1, int(np.ceil(cycles / MAX_SAMPLES)))
 
 
-def prepare_roll(scenario, *, motion=None, pneumatics=None, arms=None) -> RollSetup:
+def prepare_roll(scenario, *, motion=None, pneumatics=None, arms=None,
+                 feedforward=None) -> RollSetup:
     """Everything :func:`roll` integrates (same arguments): options, profile, the first
     window of re-solved targets, the forward twin at rest and its stick model, the closed loop
     and its state."""
@@ -171,8 +172,13 @@ def prepare_roll(scenario, *, motion=None, pneumatics=None, arms=None) -> RollSe
     arms = arms or FixtureArms.from_scenario(scenario)  # validates [arm]: bad input first
     scenario_roll_wrench(scenario, mo, 0.0, 0.0, 0.0)  # needs gravity: fail before the work
     objective = po.objective or scenario.objective.kind
+    if feedforward is None and objective == "hold":  # the hold setpoints (twin.setpoints)
+        from ..setpoints.feedforward import roll_feedforward
+
+        feedforward = roll_feedforward(scenario, arms, motion=motion)
     stream = TargetStream(scenario, arms, _wrench_of(scenario, mo), profile.duration_s,
-                          po.optimizer_rate_Hz, objective, po.target_scale, po.squeeze_Pa)
+                          po.optimizer_rate_Hz, objective, po.target_scale, po.squeeze_Pa,
+                          feedforward=feedforward)
     first = stream.at(0.0)
     w0, g0 = scenario_roll_wrench(scenario, mo, *profile(np.array([0.0])))
 
@@ -403,7 +409,7 @@ class _Progress:
 
 
 def roll(scenario, *, motion=None, pneumatics=None, arms=None, progress: bool = False,
-         rtol: float = 1e-4) -> RollResult:
+         rtol: float = 1e-4, feedforward=None) -> RollResult:
     """Simulate the closed-loop roll of the scenario's part.
 
     Args:
@@ -414,6 +420,10 @@ def roll(scenario, *, motion=None, pneumatics=None, arms=None, progress: bool = 
         arms: A FixtureArms to reuse.
         progress: Show a progress bar over simulated seconds.
         rtol: Relative tolerance of the integrator.
+        feedforward: ``(times_s, wrench_N, gravity_mps2) -> Targets``, one row per instant:
+            the controller's setpoints from elsewhere (e.g.
+            :func:`twin.setpoints.feedforward.roll_feedforward`) instead of the re-solved
+            optimizer; ``[pneumatics] objective = "hold"`` takes the hold setpoints.
 
     Raises:
         ScenarioError: a bad [motion]/[pneumatics] field or one outside the solvers' range
@@ -421,6 +431,7 @@ def roll(scenario, *, motion=None, pneumatics=None, arms=None, progress: bool = 
         InfeasibleLoad: the optimizer finds no force for the dynamic load at some instant.
     """
     t0 = time.perf_counter()
-    r = prepare_roll(scenario, motion=motion, pneumatics=pneumatics, arms=arms)
+    r = prepare_roll(scenario, motion=motion, pneumatics=pneumatics, arms=arms,
+                     feedforward=feedforward)
     out, nfev, log = _integrate(r, scenario, rtol, progress)
     return RollResult.build(scenario, r, out, nfev, log, time.perf_counter() - t0)

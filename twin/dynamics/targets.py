@@ -164,15 +164,19 @@ class TargetStream:
         objective, target_scale: As :func:`dynamic_targets`.
         squeeze_Pa, normal_per_Pa: The squeeze added to every window (:meth:`Targets.squeezed`);
             ``normal_per_Pa`` may be set later (before the second window).
+        feedforward: ``(times (K,), w (K, 6), gravity (K, 3)) -> Targets`` (one row per
+            instant), the setpoints from elsewhere instead of the optimizer (the hold
+            setpoints, :mod:`twin.setpoints.feedforward`); None: the optimizer.
     """
 
     def __init__(self, scenario, arms, wrench_of, duration_s: float, rate_Hz: float,
                  objective: str, target_scale: float, squeeze_Pa: float = 0.0,
-                 window: int = WINDOW, overlap: int = OVERLAP):
+                 window: int = WINDOW, overlap: int = OVERLAP, feedforward=None):
         self.scenario, self.arms, self.wrench_of = scenario, arms, wrench_of
         self.duration_s, self.dt = float(duration_s), 1.0 / rate_Hz
         self.objective, self.target_scale, self.squeeze_Pa = objective, target_scale, squeeze_Pa
         self.normal_per_Pa = None
+        self.feedforward = feedforward
         self.window, self.overlap = window, overlap
         self.count = int(np.ceil(self.duration_s / self.dt - 1e-9)) + 1  # instants
         self.problem = scenario.problem()
@@ -230,8 +234,11 @@ class TargetStream:
         if first < hi:
             todo = np.arange(first, hi)
             w, gamma = self.wrench_of(self.time(todo))
-            fresh = dynamic_targets(self.scenario, self.arms, self.time(todo), w, gamma,
-                                    self.objective, self.target_scale, start, self.problem)
+            if self.feedforward is not None:
+                fresh = self.feedforward(self.time(todo), w, gamma)
+            else:
+                fresh = dynamic_targets(self.scenario, self.arms, self.time(todo), w, gamma,
+                                        self.objective, self.target_scale, start, self.problem)
             self.solves += len(todo)
             parts.append(fresh)
         raw = _join(parts)

@@ -52,10 +52,11 @@ TOKEN_NAMESPACE = uuid.UUID("5f1d3c52-6b1e-4a0e-9a43-7d2f0e8a9c11")
 FMU_FILES = ("fmi", "fmu_")
 """This FMU layer's own files in twin/native (prefixes): their symbols are hidden in their own
 C (``FMU_INTERNAL``)."""
-EXTENSION_FILES = ("py_", "loop.", "coulomb.")
+EXTENSION_FILES = ("py_", "loop.", "coulomb.", "stick.")
 """The Python extension's own files (prefixes): the bindings, the dynamic twin's closed loop
-(loop.c, ``twin.dynamics.plant``) and the forward twin's return map (coulomb.c,
-``twin.forward.coulomb``), which no FMU runs."""
+(loop.c, ``twin.dynamics.plant``), the forward twin's return map (coulomb.c,
+``twin.forward.coulomb``) and its batched sticking solve (stick.c, ``twin.setpoints``), which
+no FMU runs."""
 
 
 @dataclass
