@@ -27,8 +27,8 @@ import numpy as np
 from tqdm import tqdm
 
 import twin
+from twin import timings
 from twin.arm import FixtureArms
-from twin.docs import timings
 from twin.initial.cone import closure_start
 from twin.solvers.newton import newton_batch
 

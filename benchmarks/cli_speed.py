@@ -23,7 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from twin.docs import timings
+from twin import timings
 
 ROOT = Path(__file__).resolve().parents[1]
 TWIN = [sys.executable, "-m", "twin.cli"]

@@ -30,8 +30,8 @@ from pathlib import Path
 import numpy as np
 
 import twin
+from twin import timings
 from twin.arm import FixtureArms
-from twin.docs import timings
 from twin.fmu import build_optimizer_fmu
 from twin.fmu.host import Slave
 from twin.fmu.variables import WRENCH_NAMES

@@ -22,8 +22,8 @@ import numpy as np
 from tqdm import tqdm
 
 import twin
+from twin import timings
 from twin.arm.compliance import actuator_torque_Nm
-from twin.docs import timings
 from twin.forward import forward_fixture, forward_options, hold, limits, solve_forward
 from twin.pipeline import run
 

@@ -29,9 +29,9 @@ from objectives_reference import reference_min_peak
 from solve_speed import median_time
 
 import twin
+from twin import timings
 from twin.arm import FixtureArms
 from twin.arm.capacity import capacity_rows, pressure_rows
-from twin.docs import timings
 from twin.objectives import disturbance_margin, min_pressure_step, solve_objective
 from twin.objectives.margin import worst_settled
 from twin.objectives.solve import CAPACITY_RESERVE, PEAK_RTOL

@@ -24,7 +24,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 import twin
-from twin.docs import timings
+from twin import timings
 from twin.dynamics import roll
 from twin.dynamics.roll import prepare_roll
 

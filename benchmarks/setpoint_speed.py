@@ -3,7 +3,7 @@
     python benchmarks/setpoint_speed.py [--repeats 10] [--samples 2000] [--quick]
 
 Each against a baseline in the same run (a shared machine's timings are noisy; the ratios are
-what carries over), by :func:`twin.setpoints.document.speeds` (docs/setpoints.md shows the
+what carries over), by :func:`twin.docs.setpoints.speeds` (docs/setpoints.md shows the
 same measurements):
 
 - **static** setpoint solve, 8 clamps, one case (experiment-2t; aim <= 10 ms), against one
@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import argparse
 
-from twin.setpoints.document import speeds
+from twin.docs.setpoints import speeds
 
 AIMS_MS = {"static": 10.0, "roll": 100.0}
 AIM_SAMPLES_PER_S = 1000.0

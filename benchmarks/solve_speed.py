@@ -33,8 +33,8 @@ sys.path.insert(0, str(ROOT / "tests"))
 from reference import reference_solve, socp_solve
 
 import twin
+from twin import timings
 from twin.contact import contact_model
-from twin.docs import timings
 from twin.frames import ring_frames
 from twin.problem import ForceProblem
 from twin.solvers import native

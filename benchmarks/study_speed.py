@@ -31,8 +31,8 @@ from pathlib import Path
 import numpy as np
 
 import twin
+from twin import timings
 from twin.arm import FixtureArms
-from twin.docs import timings
 from twin.pipeline import rolling_loads
 from twin.study import run_study, study_from_dict
 from twin.study.warmup import warm

@@ -11,10 +11,10 @@ import twin
 from twin.arm import FixtureArms
 from twin.cli import main
 from twin.dynamics import motion_options, roll
-from twin.dynamics.profile import build_profile
 from twin.dynamics.targets import dynamic_targets
-from twin.dynamics.wrench import roll_wrench, roll_wrench_at, scenario_roll_wrench
 from twin.errors import ScenarioError
+from twin.motion.profile import build_profile
+from twin.motion.wrench import roll_wrench, roll_wrench_at, scenario_roll_wrench
 from twin.study import run_study, study_from_dict
 
 

@@ -9,7 +9,7 @@ from matplotlib.figure import Figure
 
 import twin
 from twin.dynamics import motion_options
-from twin.dynamics.profile import build_profile
+from twin.motion.profile import build_profile
 from twin.study import kind_fastest_roll as kind
 
 

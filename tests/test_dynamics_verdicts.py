@@ -13,7 +13,7 @@ import pytest
 import twin
 from twin.cli import main
 from twin.dynamics import motion_options, roll
-from twin.dynamics.profile import build_profile
+from twin.motion.profile import build_profile
 
 
 @pytest.fixture(scope="module")

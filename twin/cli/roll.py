@@ -74,8 +74,8 @@ def run(args: argparse.Namespace) -> int:
     pneumatics, feedforward = {"objective": args.objective}, None
     if args.schedule:  # the hold schedule as feedforward (twin.setpoints)
         from ..arm import FixtureArms
+        from ..dynamics.feedforward import roll_feedforward
         from ..errors import ScenarioError
-        from ..setpoints.feedforward import roll_feedforward
 
         if (args.objective or scenario.pneumatics.get("objective")) != "hold":
             raise ScenarioError("--schedule", "applies to --objective hold only")

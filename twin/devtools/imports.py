@@ -31,17 +31,19 @@ PACKAGE = "twin"
 ROOT = Path(__file__).resolve().parents[1]
 
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("errors", "units", "threads", "io", "validation", "templating", "core"),
+    ("errors", "units", "threads", "io", "validation", "templating", "core", "progress",
+     "timings"),
     ("frames", "contact", "grasp", "objective", "arm", "wall"),
     ("closure", "problem"),
     ("scenario", "feasibility", "holding", "initial"),
     ("solvers",),
     ("objectives",),
     ("pipeline",),
-    ("report", "comparison", "forward"),
+    ("report", "comparison", "forward", "motion"),
+    ("setpoints",),
     ("dynamics",),
     ("record", "fmu", "study", "paper"),
-    ("cli", "devtools"),
+    ("cli", "devtools", "docs"),
 )
 """The layers of docs/ARCHITECTURE.md, lowest first, by top-level module of twin: a module
 imports from its own layer or the ones below. A top-level module not listed here is reported

@@ -18,7 +18,7 @@ run once per generator run (a solve, a study, the reproduction, the benchmarks' 
 figures), so sections that quote the same figure quote the same run, and a section may also
 write figures (``runs.figure("study_rolling.png")`` is ``docs/figures/study_rolling.png`` of
 the tree being written). Timings come only from ``benchmarks/figures.json``
-(:mod:`twin.docs.timings`, written by ``python benchmarks/<name>.py --save``), quoted as the
+(:mod:`twin.timings`, written by ``python benchmarks/<name>.py --save``), quoted as the
 range over the saved runs with the machine named.
 
 ``twin docs`` (:func:`~twin.docs.generator.generate`) refreshes the committed files in place:

@@ -14,7 +14,7 @@ import functools
 from pathlib import Path
 
 from ..progress import bar
-from .timings import Timings
+from ..timings import Timings
 
 STUDY_FIGURES = {"common-pressure": "forward_common_pressure.png",
                  "forward-map": "forward_map.png", "fastest-roll": "dynamics_fastest_roll.png"}

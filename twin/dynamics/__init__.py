@@ -1,7 +1,7 @@
 """The dynamic twin: rolling with inertia, pneumatics per clamp and force control, closed loop.
 
-:func:`roll` simulates the part turning about X0 on a motion profile (:mod:`.profile`) with its
-Newton-Euler wrench (:mod:`.wrench`), the optimizer re-solved at its rate on that wrench
+:func:`roll` simulates the part turning about X0 on a motion profile with its Newton-Euler wrench
+(:mod:`twin.motion`), the optimizer re-solved at its rate on that wrench
 (:mod:`.targets`), per clamp an ISO 6358 valve, a polytropic chamber and a piston with Coulomb and
 viscous friction (:mod:`.pneumatics`), a PI force controller with feedforward (:mod:`.plant`),
 and the forces the fixture delivers from the forward twin's stick regime (:mod:`.stick`), slip
@@ -10,7 +10,8 @@ checked at 200 Hz or more with the full forward solve near a cone; it returns a
 the angle at which the part is lost, setpoints over the supply). See docs/dynamics.md.
 """
 
-from .options import MotionOptions, PneumaticOptions, motion_options, pneumatic_options
+from ..motion import MotionOptions, motion_options
+from .options import PneumaticOptions, pneumatic_options
 from .result import RollResult
 from .roll import roll
 

@@ -45,7 +45,7 @@ class RollResult:
         peak_accel_deg_per_s2: The peak acceleration reached [deg/s^2].
         nominal_rate_deg_per_s, nominal_accel_deg_per_s2: What was asked.
         limited_by: What decides the move: "rate", "acceleration" or "jerk"
-            (:attr:`twin.dynamics.profile.Profile.limited_by`).
+            (:attr:`twin.motion.profile.Profile.limited_by`).
         lost_time_s, lost_angle_deg: Where the part is lost: the forward twin finds no
             equilibrium (None if it is not) [s], [deg].
         over_supply: (clamp, peak pressure setpoint [Pa], supply [Pa]) of each clamp whose
@@ -239,6 +239,6 @@ class RollResult:
 
     def _angle_at(self, t: float) -> float:
         """The roll angle at t [deg] (the profile's, not only at a sample)."""
-        from .profile import profile_from_options
+        from ..motion.profile import profile_from_options
 
         return float(np.degrees(profile_from_options(self.motion)(np.array([t]))[0][0]))

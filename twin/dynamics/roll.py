@@ -32,15 +32,16 @@ import numpy as np
 from ..arm import FixtureArms
 from ..arm.compliance import actuator_torque_Nm
 from ..forward import forward_fixture, forward_options, solve_forward
+from ..motion.options import motion_options
+from ..motion.profile import profile_from_options
+from ..motion.wrench import inertia_tensor, roll_wrench_at, scenario_roll_wrench
 from . import pneumatics as pn
-from .options import motion_options, pneumatic_options
+from .options import pneumatic_options
 from .plant import ClampHardware, ClosedLoop, RotatedGravity
-from .profile import profile_from_options
 from .ranges import check_duration, check_motion, check_pneumatics
 from .result import RollResult
 from .stick import StickModel
 from .targets import TargetStream
-from .wrench import inertia_tensor, roll_wrench_at, scenario_roll_wrench
 
 NEAR_CONE = 0.98
 """A slip check whose linear stick forces use more than this of a cone falls back to the full
@@ -173,7 +174,7 @@ def prepare_roll(scenario, *, motion=None, pneumatics=None, arms=None,
     scenario_roll_wrench(scenario, mo, 0.0, 0.0, 0.0)  # needs gravity: fail before the work
     objective = po.objective or scenario.objective.kind
     if feedforward is None and objective == "hold":  # the hold setpoints (twin.setpoints)
-        from ..setpoints.feedforward import roll_feedforward
+        from .feedforward import roll_feedforward
 
         feedforward = roll_feedforward(scenario, arms, motion=motion)
     stream = TargetStream(scenario, arms, _wrench_of(scenario, mo), profile.duration_s,
@@ -422,7 +423,7 @@ def roll(scenario, *, motion=None, pneumatics=None, arms=None, progress: bool = 
         rtol: Relative tolerance of the integrator.
         feedforward: ``(times_s, wrench_N, gravity_mps2) -> Targets``, one row per instant:
             the controller's setpoints from elsewhere (e.g.
-            :func:`twin.setpoints.feedforward.roll_feedforward`) instead of the re-solved
+            :func:`twin.dynamics.feedforward.roll_feedforward`) instead of the re-solved
             optimizer; ``[pneumatics] objective = "hold"`` takes the hold setpoints.
 
     Raises:

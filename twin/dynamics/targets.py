@@ -166,7 +166,7 @@ class TargetStream:
             ``normal_per_Pa`` may be set later (before the second window).
         feedforward: ``(times (K,), w (K, 6), gravity (K, 3)) -> Targets`` (one row per
             instant), the setpoints from elsewhere instead of the optimizer (the hold
-            setpoints, :mod:`twin.setpoints.feedforward`); None: the optimizer.
+            setpoints, :mod:`twin.dynamics.feedforward`); None: the optimizer.
     """
 
     def __init__(self, scenario, arms, wrench_of, duration_s: float, rate_Hz: float,

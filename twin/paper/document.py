@@ -243,9 +243,9 @@ def experiment(comparison: ExperimentComparison, figure: str | None) -> dict:
 
 def timing_context(timings) -> dict | None:
     """The flows' times as the benchmarks measured them (``benchmarks/figures.json``, a
-    :class:`twin.docs.timings.Timings`): ranges over the saved runs with the machine, never one
+    :class:`twin.timings.Timings`): ranges over the saved runs with the machine, never one
     run's own time; None when no run is saved."""
-    from ..docs.timings import MissingFigure
+    from ..timings import MissingFigure
 
     if timings is None:
         return None

@@ -113,7 +113,7 @@ def reproduce(
         starts: The initial-value algorithms to compare (default: the paper's four and
             ``cone``); fewer make a quick run.
         timings: The benchmarks' saved figures the document quotes for the flows' times
-            (a :class:`twin.docs.timings.Timings`; ``"benchmarks"`` reads
+            (a :class:`twin.timings.Timings`; ``"benchmarks"`` reads
             ``benchmarks/figures.json``; None quotes no time).
         figures_dir: Folder of the PNG figures (default ``out/figures``).
     """
@@ -138,7 +138,7 @@ def document_text(result: Reproduction, figures_dir: Path, doc_dir: Path,
     """Write the figures into ``figures_dir`` and return the document's text, its links
     relative to ``doc_dir`` (the document's folder)."""
     if timings == "benchmarks":
-        from ..docs.timings import Timings
+        from ..timings import Timings
 
         timings = Timings()
     links, experiment_link = _figures(result, Path(figures_dir), Path(doc_dir))

@@ -54,7 +54,7 @@ def _pressures(result) -> np.ndarray:
     C, N = result.cone_use.shape
     if result.schedule_Pa is None:
         return np.broadcast_to(result.pressures_Pa, (C, N)).copy()
-    from ..setpoints.feedforward import pressures_at
+    from ..dynamics.feedforward import pressures_at
 
     return pressures_at(result, np.radians(_angles(result)))
 

@@ -7,7 +7,7 @@ friction coefficient. The cases are
 - **static**: the scenario's own load (its ``[load]``, the weight at ``part.mass_kg``);
 - **roll** (``[hold] roll``, with ``[motion]``): gravity at every ``roll_step_deg`` over the
   turn, :math:`g(\theta) = R_x(-\theta) g_0`, with the Newton-Euler wrench of
-  :func:`twin.dynamics.wrench.roll_wrench` at the profile's peak rate :math:`\omega` and peak
+  :func:`twin.motion.wrench.roll_wrench` at the profile's peak rate :math:`\omega` and peak
   acceleration :math:`\alpha`. w is affine in :math:`(\omega^2, \alpha)`, so the four vertices
   :math:`\{0, \omega^2\} \times \{-\alpha, +\alpha\}` bound every state of the profile at that
   angle (coinciding vertices are merged: with the centre of mass on the axis and no products
@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..dynamics.wrench import inertia_tensor, roll_wrench
+from ..motion.wrench import inertia_tensor, roll_wrench
 
 MERGE_RTOL = 1e-12
 """Vertices whose wrenches differ by less than this (relative to the load) are one case."""
@@ -162,8 +162,8 @@ def hold_cases(scenario, spec, motion=None, arm_gravity_mps2=None) -> CaseSet:
         return CaseSet(("static",), ("static",), scenario.wrench_N[None].copy(), arm_g,
                        arm_g.copy(), np.array([np.nan]), mu)
 
-    from ..dynamics.options import motion_options
-    from ..dynamics.profile import profile_from_options
+    from ..motion.options import motion_options
+    from ..motion.profile import profile_from_options
 
     g0 = np.asarray(g0, dtype=float)
     mo = motion_options(scenario, **(motion or {}))

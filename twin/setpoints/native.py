@@ -9,9 +9,9 @@ the core has it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
+
+from .states import Gains, StickStates
 
 MAX_NEWTON = 30
 
@@ -29,20 +29,9 @@ def available() -> bool:
     return _core() is not None
 
 
-@dataclass(frozen=True)
-class Gains:
-    """At each arm's answer: N = d f / d e (M, 3, 3) [N/m], g = d f / d tau at a fixed pad
-    (M, 3) [N / (N m)], d P0 / d tau at the touch (M, 3) [m / (N m)]."""
-
-    force_gain: np.ndarray
-    torque_gain: np.ndarray
-    touch_gain: np.ndarray
-
-
 def solve(st, tol_N, gains: bool = True):
-    """The :class:`.sticking.StickStates` of the stacked cases, in C (with its ``gains``)."""
+    """The :class:`.states.StickStates` of the stacked cases, in C (with its ``gains``)."""
     from ..arm.capacity import arm_buffer
-    from .sticking import StickStates
 
     core = _core()
     ffi, lib = core.ffi, core.lib

@@ -29,6 +29,7 @@ import numpy as np
 from ..arm.compliance import arm_tangent, balance_jacobian, closure_gradient
 from ..forward.newton import touch
 from ..forward.system import ForwardFixture, ForwardState, linearise
+from .states import StickStates
 
 MAX_NEWTON = 30
 
@@ -82,31 +83,6 @@ def scaled_wrench(w: np.ndarray, length_m: float) -> np.ndarray:
     out = np.array(w, dtype=float)
     out[..., 3:] /= length_m
     return out
-
-
-@dataclass(frozen=True)
-class StickStates:
-    """The sticking equilibria of C cases.
-
-    Attributes:
-        q: Arm poses, (M, 4); f: forces on the part, (M, 3) [N]; d: the part's displacement
-            from the clamped pose per case, (C, 6) [m, rad].
-        touch_q, touch_f: The touch state, (M, 4), (M, 3) [N]; touch_m: P^0 (M, 3) [m].
-        converged: Per case, (C,); residual_N: the largest scaled residual per case (C,) [N];
-            iterations: Newton steps per case (C,).
-        gains: The compiled core's gains at the answer (:class:`.native.Gains`), or None.
-    """
-
-    q: np.ndarray
-    f: np.ndarray
-    d: np.ndarray
-    touch_q: np.ndarray
-    touch_f: np.ndarray
-    touch_m: np.ndarray
-    converged: np.ndarray
-    residual_N: np.ndarray
-    iterations: np.ndarray
-    gains: object = None
 
 
 def _case_sum(x: np.ndarray, cases: int, count: int) -> np.ndarray:

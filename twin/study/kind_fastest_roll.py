@@ -112,7 +112,7 @@ def _move_s(scenario, rate: float) -> float:
     if rate <= 0:
         return np.nan
     from ..dynamics import motion_options
-    from ..dynamics.profile import profile_from_options
+    from ..motion.profile import profile_from_options
 
     mo = motion_options(scenario, **_motion(scenario, rate))
     return float(profile_from_options(mo).duration_s - 2 * mo.settle_s)

@@ -1,17 +1,17 @@
 r"""The hold setpoints as the dynamic twin's feedforward (``twin roll --objective hold``).
 
-The closed loop (:mod:`twin.dynamics.plant`) takes per clamp a pressure setpoint
+The closed loop (:mod:`.plant`) takes per clamp a pressure setpoint
 :math:`p^*(t)` (the feedforward) and a normal-force target :math:`n^*(t)` (the force loop's
 reference). With hold setpoints:
 
 - :math:`p^*(t)`: the constant setpoints, or the schedule interpolated linearly over the roll
   angle :math:`\theta(t)` (periodic over a full turn), read off the arms' gravity as the FMU
-  does (:func:`.fmu.roll_angle`);
+  does (:func:`twin.setpoints.fmu.roll_angle`);
 - :math:`n^*(t)`: the normal force the forward twin delivers at those pressures under the
-  dynamic load :math:`w(t)` and gravity :math:`\gamma(t)`, every pad sticking (:mod:`.sticking`),
-  evaluated every :data:`STRIDE_S` (the clamps closed at the roll's first instant) and
-  interpolated to every instant, so the force loop has nothing to correct when the plant is
-  the model, and corrects what differs when it is not.
+  dynamic load :math:`w(t)` and gravity :math:`\gamma(t)`, every pad sticking
+  (:mod:`twin.setpoints.sticking`), evaluated every :data:`STRIDE_S` (the clamps closed at
+  the roll's first instant) and interpolated to every instant, so the force loop has nothing
+  to correct when the plant is the model, and corrects what differs when it is not.
 
 No squeeze: the setpoints hold the roll by themselves.
 """
@@ -40,10 +40,12 @@ def pressures_at(result, theta_rad) -> np.ndarray:
 def roll_feedforward(scenario, arms, motion=None, schedule: bool = False, result=None):
     """A ``feedforward(times_s, wrench_N, gravity_mps2) -> Targets`` for
     :func:`twin.dynamics.roll` (its instants (K,), loads (K, 6), the arms' gravity (K, 3)):
-    one row per instant, the roll angle read off the gravity (:func:`.fmu.roll_angle`).
+    one row per instant, the roll angle read off the gravity
+    (:func:`twin.setpoints.fmu.roll_angle`).
 
-    ``result``: hold setpoints already solved (:func:`.solve.solve_setpoints`); default: solved
-    here with the roll's cases (``[hold] roll = true``) at the roll's own motion.
+    ``result``: hold setpoints already solved (:func:`twin.setpoints.solve_setpoints`);
+    default: solved here with the roll's cases (``[hold] roll = true``) at the roll's own
+    motion.
 
     Raises:
         InfeasibleLoad: no setpoints within the supply hold the roll (the message says what
@@ -51,9 +53,9 @@ def roll_feedforward(scenario, arms, motion=None, schedule: bool = False, result
     """
     from ..errors import InfeasibleLoad
     from ..forward import forward_options
-    from .fmu import roll_angle
-    from .solve import solve_setpoints
-    from .stack import base_fixture
+    from ..setpoints.fmu import roll_angle
+    from ..setpoints.solve import solve_setpoints
+    from ..setpoints.stack import base_fixture
 
     if result is None:
         result = solve_setpoints(scenario, schedule=schedule, motion=motion, arms=arms,
@@ -68,9 +70,9 @@ def roll_feedforward(scenario, arms, motion=None, schedule: bool = False, result
     touch = {}  # the clamps close at the roll's first instant: its gravity and pressures
 
     def feedforward(times_s, wrench_N, gravity_mps2):
-        from ..dynamics.targets import Targets
-        from .stack import stack
-        from .sticking import solve_stacked
+        from ..setpoints.stack import stack
+        from ..setpoints.sticking import solve_stacked
+        from .targets import Targets
 
         times = np.asarray(times_s, dtype=float)
         w = np.asarray(wrench_N, dtype=float)

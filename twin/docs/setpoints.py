@@ -1,6 +1,6 @@
 """docs/setpoints.md: its numbers measured here, its words in a template.
 
-    python -m twin.setpoints.document [--samples 2000] [--quick] [--out docs/setpoints.md]
+    python -m twin.docs.setpoints [--samples 2000] [--quick] [--out docs/setpoints.md]
 
 runs every measurement the page shows (the hold setpoints against the optimizer's pressures
 on hold-2t: the forward check, the roll, the holding probability; paper-15t; the compliance
@@ -29,7 +29,7 @@ def _check(scenario, pressures, arms, tolerance_m=None):
     """The forward twin at the pressures on the static load: a row of the table (its verdict
     at ``tolerance_m`` when given: the tolerance the setpoints are for)."""
     from ..forward import hold
-    from .options import with_tolerance
+    from ..setpoints.options import with_tolerance
 
     if tolerance_m is not None:
         scenario = with_tolerance(scenario, tolerance_m)
@@ -56,7 +56,7 @@ def _roll(scenario, pneumatics=None, feedforward=None):
 
 
 def _mc(scenario, pressures, samples, seed, label):
-    from .montecarlo import monte_carlo
+    from ..setpoints.montecarlo import monte_carlo
 
     m = monte_carlo(scenario, pressures, samples, seed=seed, label=label)
     return {"samples": m.samples, "held": m.held, "share": m.held_share,
@@ -69,9 +69,9 @@ def hold_2t(samples: int, seed: int, step: float | None, rolls: bool = True) -> 
     import twin
 
     from ..arm import FixtureArms
+    from ..dynamics.feedforward import roll_feedforward
     from ..pipeline import run
-    from .feedforward import roll_feedforward
-    from .solve import solve_setpoints
+    from ..setpoints.solve import solve_setpoints
 
     scenario = twin.load_scenario(ROOT / "scenarios" / "hold-2t.toml")
     arms = FixtureArms.from_scenario(scenario)
@@ -138,7 +138,7 @@ def paper_15t() -> dict:
 
     from ..arm import FixtureArms
     from ..pipeline import run
-    from .solve import solve_setpoints
+    from ..setpoints.solve import solve_setpoints
 
     base = twin.load_scenario(ROOT / "scenarios" / "paper-15t.toml")
     big = base.updated({"arm": {"bore_m": 0.25}})
@@ -165,7 +165,7 @@ def compliance(step: float | None) -> dict:
     """hold-2t with a 1 mm tolerance: the arms' compliance binds."""
     import twin
 
-    from .solve import solve_setpoints
+    from ..setpoints.solve import solve_setpoints
 
     scenario = twin.load_scenario(ROOT / "scenarios" / "hold-2t.toml")
     over = {} if step is None else {"roll_step_deg": step}
@@ -182,8 +182,8 @@ def probability_curve(samples: int, seed: int, step: float | None) -> list[dict]
     import twin
 
     from ..arm import FixtureArms
-    from .montecarlo import monte_carlo
-    from .solve import solve_setpoints
+    from ..setpoints.montecarlo import monte_carlo
+    from ..setpoints.solve import solve_setpoints
 
     scenario = twin.load_scenario(ROOT / "scenarios" / "hold-2t.toml")
     arms = FixtureArms.from_scenario(scenario)
@@ -250,11 +250,11 @@ def speeds(repeats: int = 10, samples: int = 2000) -> dict:
     from ..arm import FixtureArms
     from ..arm.compliance import actuator_torque_Nm
     from ..forward import forward_fixture, forward_options, hold, solve_forward
-    from . import native
-    from .montecarlo import ChunkJob, _full, draw_samples, evaluate_chunk
-    from .montecarlo import _arms as mc_arms
-    from .options import hold_spec
-    from .solve import solve_setpoints
+    from ..setpoints import native
+    from ..setpoints.montecarlo import ChunkJob, _full, draw_samples, evaluate_chunk
+    from ..setpoints.montecarlo import _arms as mc_arms
+    from ..setpoints.options import hold_spec
+    from ..setpoints.solve import solve_setpoints
 
     def times(fn, count):
         fn()
@@ -310,7 +310,7 @@ def speeds(repeats: int = 10, samples: int = 2000) -> dict:
 def measure(samples: int = 2000, seed: int = 0, curve_samples: int = 1000,
             step: float | None = None, rolls: bool = True) -> dict:
     """Every number of the page."""
-    from .confidence import scenario_sample_size
+    from ..setpoints.confidence import scenario_sample_size
 
     exact, explicit = scenario_sample_size(0.01, 1e-6, 8)
     return {
