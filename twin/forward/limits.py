@@ -40,7 +40,7 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
-import scipy.sparse as sp  # type: ignore[import-untyped]
+import scipy.sparse as sp
 
 from ..arm.compliance import pad_compliance
 from .system import Array, ForwardFixture, wrench_scaled
@@ -120,7 +120,7 @@ def force_scale(fx: ForwardFixture, f: Array | None = None) -> float:
 
 def _clarabel(P: Any, q: Array, A: Any, b: Array, cones: list[Any]) -> Any:
     """clarabel on min q^T x s.t. b - A x in cones; a retry with more iterations."""
-    import clarabel  # type: ignore[import-untyped]
+    import clarabel
 
     out = None
     for iterations in (200, 2000):
