@@ -8,8 +8,9 @@ import shutil
 
 import pytest
 
+from twin import timings
 from twin.cli import main
-from twin.docs import compare, regions, registry, timings
+from twin.docs import compare, regions, registry
 from twin.docs import generator as generate
 
 # --- regions ---------------------------------------------------------------------------------
