@@ -21,7 +21,8 @@ from cffi import FFI
 
 NATIVE = Path(__file__).resolve().parent
 
-PUBLIC_HEADERS = ("twin_core.h", "arm.h", "margin.h", "objectives.h", "loop.h", "coulomb.h")
+PUBLIC_HEADERS = ("twin_core.h", "arm.h", "margin.h", "objectives.h", "loop.h", "coulomb.h",
+                  "stick.h")
 """The core's public headers in dependency order: their declarations are the whole interface."""
 
 

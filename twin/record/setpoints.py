@@ -31,6 +31,7 @@ from . import arms as arm_log
 from . import blueprint, charts, colors, forces, paths, scene, series, textlog, world
 from .setting import Setting
 from .timeline import sequence_timeline
+from .verdict import log_verdict, verdict
 from .writer import open_recording
 
 MONTE_CARLO = "monte_carlo"
@@ -59,17 +60,19 @@ def _pressures(result) -> np.ndarray:
     return pressures_at(result, np.radians(_angles(result)))
 
 
-def _layout(setting: Setting, scale: str, unit: str, with_mc: bool) -> rrb.Blueprint:
+def _layout(setting: Setting, scale: str, unit: str, with_mc: bool,
+            headline: str) -> rrb.Blueprint:
     frame = setting.frame
     left = rrb.Vertical(
-        rrb.Horizontal(*blueprint.views_3d(frame, setting.names, scale, load_label=False),
+        blueprint.verdict_view(),
+        rrb.Horizontal(*blueprint.views_3d(frame, setting.names, scale, headline=headline),
                        column_shares=[1, 1]),
         rrb.Horizontal(
             blueprint.bar_chart("pressure", "Set pressure per clamp [bar] (grey: up to the "
                                 "supply)"),
             blueprint.bar_chart("normal_force", f"Normal force per clamp [{unit}] (colour: "
                                 "cone use)")),
-        row_shares=[5, 2],
+        row_shares=[1, 5, 2],
     )
     every = rr.TimeRange(start=rr.TimeRangeBoundary.infinite(),
                          end=rr.TimeRangeBoundary.infinite())
@@ -152,7 +155,8 @@ def record_setpoints(path, result, monte_carlo=()) -> Path:
     setting = Setting(scenario, problem, arms, poses[result.static_index])
     names, unit = setting.names, scenario.force_unit
     scale = forces.Scale.for_forces(result.forces_N.reshape(-1, 3), setting.radius)
-    layout = _layout(setting, forces.scale_text(scale, unit), unit, bool(runs))
+    found = verdict("setpoints", result, pressures, supply)
+    layout = _layout(setting, forces.scale_text(scale, unit), unit, bool(runs), found.title())
     line = sequence_timeline("case", np.arange(C), C)
     index = line.column()
     binding = (result.case_names.index(result.binding_case)
@@ -162,10 +166,11 @@ def record_setpoints(path, result, monte_carlo=()) -> Path:
     notes = np.full((C, len(names)), "", dtype=object)
     if binding is not None:
         notes[binding] = "binding"
-    title = f"{scenario.name}: hold setpoints ({'held' if result.feasible else 'NOT HELD'})"
+    title = f"{scenario.name}: hold setpoints ({found.headline})"
     with open_recording(path, name=title, blueprint=layout,
                         application_id=blueprint.application_id(scenario.name, "setpoints")
                         ) as rec:
+        log_verdict(rec, found)
         setting.log_world(rec, rotate=False)
         world.log_roll(rec, index, setting.gravity, _angles(result))
         scene.log_fixture(rec, scenario, problem, names, setting.reach, cones_later=True)
@@ -179,7 +184,7 @@ def record_setpoints(path, result, monte_carlo=()) -> Path:
                                  {"set_pressure_Pa": pressures, "cone_use": result.cone_use,
                                   "displacement_m": result.pad_displacement_m}, notes)
         forces.log_legend(rec, scenario, scale, setting.legend_at())
-        charts.log_supply(rec, len(names), supply)
+        charts.log_supply(rec, names, supply)
         charts.log_bar_sequence(rec, line, "pressure", names,
                                 [charts.pressure_bars(pressures[k], supply) for k in range(C)])
         charts.log_bar_sequence(rec, line, "normal_force", names, [

@@ -9,6 +9,7 @@ solve          ``FORCES FOUND, OVER SUPPLY: clamp_3, clamp_5, clamp_7 need up to
 hold           ``HELD, within supply`` / ``NOT HELD (load factor 0.67), over supply``
 roll           ``SLIPS: clamp_1 at t = 1.800 s (36.0 deg)`` / ``NO SLIP``, with the supply
 sequence       ``HELD in 73 of 73 cases, within supply`` (and the infeasible ones)
+setpoints      ``SETPOINTS HOLD all 145 cases, within supply`` / ``NO SETPOINTS HOLD: ...``
 =============  ==============================================================================
 
 "within supply" / "over supply" compare every pressure the recording draws with the supply
@@ -176,11 +177,24 @@ def sequence_verdict(outcomes, solved, statics, label: str) -> Verdict:
     return Verdict(head, level, tuple(details))
 
 
+def setpoints_verdict(result, pressures_Pa, supply_Pa) -> Verdict:
+    """A hold setpoint solve (:class:`twin.setpoints.SetpointResult`): held in every case or
+    what binds, and the set pressures of every case (C, N) [Pa] against the supply."""
+    count = len(result.case_names)
+    if result.feasible:
+        head, level = f"SETPOINTS HOLD all {count} case{'s' * (count != 1)}", "ok"
+    else:
+        head, level = "NO SETPOINTS HOLD", "fail"
+    peak = np.max(np.atleast_2d(pressures_Pa), axis=0)
+    words, supply_level, lines = supply_words(peak, supply_Pa, list(result.names))
+    return Verdict(f"{head}, {words}", _worse(level, supply_level), (result.message, *lines))
+
+
 def verdict(kind: str, *args, **kwargs) -> Verdict:
-    """The verdict of a recording of ``kind`` (``solve``, ``hold``, ``roll``, ``sequence``):
-    the one function every recorder calls."""
+    """The verdict of a recording of ``kind`` (``solve``, ``hold``, ``roll``, ``sequence``,
+    ``setpoints``): the one function every recorder calls."""
     return {"solve": solve_verdict, "hold": hold_verdict, "roll": roll_verdict,
-            "sequence": sequence_verdict}[kind](*args, **kwargs)
+            "sequence": sequence_verdict, "setpoints": setpoints_verdict}[kind](*args, **kwargs)
 
 
 def log_verdict(rec: rr.RecordingStream, found: Verdict) -> None:
