@@ -57,6 +57,22 @@ FIGURES = [  # key, label, unit, compared
 TOLERANCE = 0.10
 
 
+
+def _roll_scenario():
+    """roll-2t as both commits read it: on the optimizer's targets with roll-2t's former 2 bar
+    squeeze (the hold feedforward, ``[pneumatics] objective = "hold"``, came after issue 24's
+    baseline, and the bindings are what is compared, not the feedforward)."""
+    import tempfile
+
+    import twin
+
+    text = (SCENARIOS / "roll-2t.toml").read_text().replace(
+        'objective = "hold"', 'objective = "paper"\nsqueeze_Pa = 2.0e5', 1)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "roll-2t.toml"
+        path.write_text(text)
+        return twin.load_scenario(path)
+
 def _best_per_call(fn, calls: int, rounds: int = 5) -> float:
     fn()
     best = float("inf")
@@ -107,7 +123,7 @@ def in_process(site: Path, quick: bool) -> list[tuple[str, float, float]] | None
     spec.loader.exec_module(old)
     if not hasattr(old, "loop_rhs"):
         return None
-    setup = prepare_roll(twin.load_scenario(SCENARIOS / "roll-2t.toml"), motion={"turn_deg": 30.0})
+    setup = prepare_roll(_roll_scenario(), motion={"turn_deg": 30.0})
     loop, t, y = setup.loop, 0.5 * setup.profile.duration_s, setup.y0
     params, coupling = loop._native_params(), loop._coupling
     n = loop.n
@@ -179,7 +195,7 @@ def emit(quick: bool) -> dict:
 
     repeat = 50 if quick else 300
     out = {}
-    roll_scenario = twin.load_scenario(SCENARIOS / "roll-2t.toml")
+    roll_scenario = _roll_scenario()
     setup = prepare_roll(roll_scenario, motion={"turn_deg": 30.0})
     loop, t, y = setup.loop, 0.5 * setup.profile.duration_s, setup.y0
     out["rhs_us"] = 1e6 * _best_per_call(lambda: loop.rhs(t, y), 2000 if quick else 20000)

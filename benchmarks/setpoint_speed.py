@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 
+from twin import timings
 from twin.docs.setpoints import speeds
 
 AIMS_MS = {"static": 10.0, "roll": 100.0}
@@ -37,6 +38,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=10)
     parser.add_argument("--samples", type=int, default=2000)
     parser.add_argument("--quick", action="store_true", help="3 repeats, 200 samples (CI)")
+    timings.add_save_argument(parser)
     args = parser.parse_args()
     repeats, samples = (3, 200) if args.quick else (args.repeats, args.samples)
     s = speeds(repeats, samples)
@@ -58,6 +60,14 @@ def main() -> None:
           f"{s['mc_fast']} on the batched stick path); twin.hold per sample "
           f"{1e3 * s['per_sample_s']:.1f} ms = {1 / s['per_sample_s']:.0f} samples/s: "
           f"{rate * s['per_sample_s']:.1f} x faster")
+    timings.save(args, "setpoint_speed", {
+        "static setpoint solve [ms]": 1e3 * s["static_s"],
+        "forward solve [ms]": 1e3 * s["forward_s"],
+        "roll setpoint solve [ms]": 1e3 * s["roll_s"],
+        "forward per case [ms]": 1e3 * s["per_case_s"],
+        "roll cases": s["cases"],
+        "monte carlo [samples/s]": rate,
+        "hold per sample [samples/s]": 1 / s["per_sample_s"]})
 
 
 if __name__ == "__main__":

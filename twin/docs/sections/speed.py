@@ -73,10 +73,19 @@ def speed(runs) -> str:
          (f"native FMI 2.0 {s('fmu_step', 'doStep native FMI 2.0 [us]', '.1f', 'us')} "
          f"({s('fmu_step', 'doStep native FMI 2.0 + pressures [us]', '.1f', 'us')} with "
          f"pressures), FMI 3.0 {s('fmu_step', 'doStep native FMI 3.0 [us]', '.1f', 'us')}"),
-         (f"pythonfmu {s('fmu_step', 'doStep python FMI 2.0 [us]', '.0f', 'us')} "
-         f"({d('fmu_step', _ratio('doStep python FMI 2.0 [us]', 'doStep native FMI 2.0 [us]'))}"
-         " x); the API with Pinocchio statics "
+         (f"the Python API's solve {s('fmu_step', 'direct API twin.solve [us]', '.0f', 'us')} "
+         f"({d('fmu_step', _ratio('direct API twin.solve [us]', 'doStep native FMI 2.0 [us]'))}"
+         " x the doStep); the API with Pinocchio statics "
          f"{d('fmu_step', lambda f: f['direct API + FixtureArms.statics [us]'] / 1e3, '.1f')} ms")],
+        ["hold setpoints, 8 clamps (`setpoint_speed.py`)",
+         (f"static solve {s('setpoint_speed', 'static setpoint solve [ms]', '.1f', 'ms')}; the "
+          f"roll's {d('setpoint_speed', lambda f: f['roll cases'], '.0f')} cases "
+          f"{s('setpoint_speed', 'roll setpoint solve [ms]', '.0f', 'ms')}; Monte Carlo "
+          f"{s('setpoint_speed', 'monte carlo [samples/s]', ',.0f', 'samples/s')} on one core"),
+         (f"one forward solve {s('setpoint_speed', 'forward solve [ms]', '.1f', 'ms')}; the "
+          "forward twin once per roll case "
+          f"{s('setpoint_speed', 'forward per case [ms]', '.0f', 'ms')}; `twin.hold` per sample "
+          f"{s('setpoint_speed', 'hold per sample [samples/s]', ',.0f', 'samples/s')}")],
         ["CLI (`cli_speed.py`)",
          (f"`twin --help` {d('cli_speed', lambda f: 1e3 * f['twin --help [s]'], '.0f', 'ms')}, "
          f"`twin solve paper-15t` {s('cli_speed', 'twin solve paper [s]', '.2f', 's')}, 2048 "
@@ -90,7 +99,8 @@ def speed(runs) -> str:
          f"{s('study_speed', 'dask [cases/s]', ',.0f')}/s")],
     ]
     machines = t.machines(["solve_speed", "objective_speed", "chain_speed", "forward_speed",
-                           "roll_speed", "fmu_step", "cli_speed", "study_speed"])
+                           "roll_speed", "setpoint_speed", "fmu_step", "cli_speed",
+                           "study_speed"])
     counts = sorted({len(t.runs(b)) for b in t.data})
     load = t.load()
     head = (
