@@ -48,12 +48,13 @@ def test_sticking_solve_is_the_forward_twin(experiment):
     assert r.held and set(r.states) == {"stick"}
     fx = base_fixture(experiment, arms, forward_options(experiment))
     g = arms.default_gravity_mps2
-    out = solve_stacked(stack(fx, experiment.wrench_N[None], g[None], g[None], p[None], p[None]),
-                        1e-7)
+    st = stack(fx, experiment.wrench_N[None], g[None], g[None], p[None], p[None])
     load = np.linalg.norm(experiment.wrench_N[:3])
-    assert out.converged.all()
-    assert np.abs(out.f - r.forces_N).max() < 1e-9 * load
-    np.testing.assert_allclose(out.d[0], np.r_[r.translation_m, r.rotation_rad], atol=1e-12)
+    for tol_N in (1e-7, forward_options(experiment).tolerance * load):  # below the C floor, and
+        out = solve_stacked(st, tol_N)                                  # the callers' own
+        assert out.converged.all()
+        assert np.abs(out.f - r.forces_N).max() < 1e-9 * load
+        np.testing.assert_allclose(out.d[0], np.r_[r.translation_m, r.rotation_rad], atol=1e-12)
 
 
 def test_linear_model_against_finite_differences(experiment):

@@ -26,7 +26,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..arm.compliance import arm_tangent, balance_jacobian, closure_gradient
+from ..arm.compliance import ArmTangent, arm_tangent, balance_jacobian, closure_gradient
 from .coulomb import PadLaw, return_map
 from .system import (
     LIFTED,
@@ -93,6 +93,22 @@ _PadForces = tuple[Array, Array, BoolArray, Array, bool]
 _Newton6 = tuple[Array, Array, Array, BoolArray, int, bool]
 
 
+def touch_jacobian(fx: ForwardFixture, t: ArmTangent) -> Array:
+    """The touch equations' Jacobian in (q, f), (M, 7, 7), at the arms' tangent ``t``: rows
+    closure (scaled by the stiffness scale), the three spring balances (over the lengths), the
+    force source (over the lever L_1) and T^T f = 0."""
+    rows, k, lengths, L1 = fx.rows, fx.stiffness_scale, fx.lengths, fx.rows.lever_m
+    jac = np.zeros((fx.count, 7, 7))
+    balance, jt = balance_jacobian(rows, t), np.swapaxes(t.jac, 1, 2)
+    jac[:, 0, :4] = k[:, None] * closure_gradient(rows, t)
+    jac[:, 1:4, :4] = balance[:, 1:] / lengths[:, :, None]
+    jac[:, 1:4, 4:] = jt[:, 1:] / lengths[:, :, None]
+    jac[:, 4, :4] = balance[:, 0] / L1[:, None]
+    jac[:, 4, 4:] = jt[:, 0] / L1[:, None]
+    jac[:, 5:7, 4:] = np.swapaxes(fx.tangents, 1, 2)
+    return jac
+
+
 def touch(fx: ForwardFixture, tol_N: float) -> Touch:
     """Touch state: pose (M, 4), force (M, 3) [N] = n z, normal force n (M,) [N], the pad point
     (M, 3) [m], converged."""
@@ -114,15 +130,7 @@ def touch(fx: ForwardFixture, tol_N: float) -> Touch:
         if np.abs(res).max() < tol_N:
             done = True
             break
-        jac = np.zeros((m, 7, 7))
-        balance, jt = balance_jacobian(rows, t), np.swapaxes(t.jac, 1, 2)
-        jac[:, 0, :4] = k[:, None] * closure_gradient(rows, t)
-        jac[:, 1:4, :4] = balance[:, 1:] / lengths[:, :, None]
-        jac[:, 1:4, 4:] = jt[:, 1:] / lengths[:, :, None]
-        jac[:, 4, :4] = balance[:, 0] / L1[:, None]
-        jac[:, 4, 4:] = jt[:, 0] / L1[:, None]
-        jac[:, 5:7, 4:] = np.swapaxes(fx.tangents, 1, 2)
-        step = np.linalg.solve(jac, -res[:, :, None])[..., 0]
+        step = np.linalg.solve(touch_jacobian(fx, t), -res[:, :, None])[..., 0]
         q, f = q + step[:, :4], f + step[:, 4:]
     return q, f, np.einsum("mk,mk->m", fx.normals, f), pad, done
 

@@ -26,8 +26,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..arm.compliance import arm_tangent, balance_jacobian, closure_gradient
-from ..forward.newton import touch
+from ..arm.compliance import arm_tangent
+from ..forward.newton import touch, touch_jacobian
 from ..forward.system import ForwardFixture, ForwardState, linearise
 from .states import StickStates
 
@@ -166,7 +166,11 @@ def solve_stacked(st: Stacked, tol_N, start=None, native: bool | None = None) ->
     from . import native as core
 
     if native or (native is None and core.available()):
-        return core.solve(st, tol_N)
+        out = core.solve(st, tol_N)
+        if native or out.converged.all():
+            return out
+        # the compiled solve stalls near 1e-10 of the forces: a tolerance below that is the
+        # numpy solve's (which reaches it), rather than a false "not converged"
     tq, tf, pad, ok = touch_states(st.touch_fixture, float(np.min(tol_N)))
     arms = st.touch_arms()
     stacked = replace(st, fixture=st.fixture.with_touch(pad[arms]))
@@ -187,17 +191,9 @@ def touch_sensitivity(fx_touch: ForwardFixture, q: np.ndarray, f: np.ndarray) ->
     :math:`T^T f = 0`) differentiated at their solution: :math:`J\,[dq; df] =
     [0, 0, 0, 0, d\tau / L_1, 0, 0]^T`, :math:`dP^0 = (\partial P / \partial q)\, dq`.
     """
-    rows, m = fx_touch.rows, fx_touch.count
-    k, lengths, L1 = fx_touch.stiffness_scale, fx_touch.lengths, rows.lever_m
+    rows, m, L1 = fx_touch.rows, fx_touch.count, fx_touch.rows.lever_m
     t = arm_tangent(rows, q, f, fx_touch.gravity_mps2)
-    jac = np.zeros((m, 7, 7))
-    balance, jt = balance_jacobian(rows, t), np.swapaxes(t.jac, 1, 2)
-    jac[:, 0, :4] = k[:, None] * closure_gradient(rows, t)
-    jac[:, 1:4, :4] = balance[:, 1:] / lengths[:, :, None]
-    jac[:, 1:4, 4:] = jt[:, 1:] / lengths[:, :, None]
-    jac[:, 4, :4] = balance[:, 0] / L1[:, None]
-    jac[:, 4, 4:] = jt[:, 0] / L1[:, None]
-    jac[:, 5:7, 4:] = np.swapaxes(fx_touch.tangents, 1, 2)
+    jac = touch_jacobian(fx_touch, t)
     rhs = np.zeros((m, 7))
     rhs[:, 4] = 1.0 / L1
     dx = np.linalg.solve(jac, rhs[..., None])[..., 0]
