@@ -53,6 +53,9 @@ class Outcome:
         margin: The disturbance margin (:mod:`twin.objectives`), when asked for.
         objective_kind: The objective asked for (``"paper"``, ``"paper-limited"``,
             ``"min-pressure"``), also when the load could not be held.
+        part: What the pad and the part do (:class:`twin.bounded.PartReport`: the wall's
+            deflection and stress, the felt patch, the binding bound), when the scenario has
+            a wall, a bound or the patch model; else None.
     """
 
     scenario: Scenario
@@ -65,6 +68,7 @@ class Outcome:
     capacity: CapacityReport | None = None
     margin: Margin | None = None
     objective_kind: str = "paper"
+    part: Any = None
 
     @property
     def feasible(self) -> bool:
@@ -122,8 +126,15 @@ def run(
     problem = scenario.problem(wrench_N=wrench_N)
     gravity = _gravity(model, gravity_mps2)
     kind = objective or scenario.objective.kind
+    part = None
     try:
-        if kind == "paper":
+        if _needs_bounded(scenario):  # the pad and the part (issue 23)
+            from .bounded import solve_case
+
+            problem, result, part = solve_case(
+                scenario, wrench_N=wrench_N, kind=kind, model=model, gravity=gravity,
+                method=method, init=init, tol=tol, max_iter=max_iter, callback=callback)
+        elif kind == "paper":
             result = solve(problem, method=method, init=init, tol=tol, max_iter=max_iter,
                            callback=callback)
         else:
@@ -131,7 +142,14 @@ def run(
     except InfeasibleLoad as exc:
         return Outcome(scenario, problem, infeasible=exc, arms=model, gravity_mps2=gravity,
                        objective_kind=kind)
-    return _finish(scenario, problem, result, model, gravity, capacity, margin)
+    outcome = _finish(scenario, problem, result, model, gravity, capacity, margin)
+    return outcome if part is None else replace(outcome, part=part)
+
+
+def _needs_bounded(scenario: Scenario) -> bool:
+    from .bounded import needs_bounded
+
+    return needs_bounded(scenario)
 
 
 def evaluate(

@@ -42,7 +42,8 @@ class ForceProblem:
         wi: Weight W_i of tr(P^-1) (> 0).
         wrench_N: w, the wrench the clamp forces must exert on the part, (6,) [N, N m].
         force_unit: Unit in which phi is evaluated (``"N"`` or ``"kN"``).
-        torsion_length_m: Pad length e of soft contact [m].
+        torsion_length_m: Pad length e of soft contact [m]: a number, or (N,) per contact
+            (the ``patch`` model).
         names: Clamp names, for messages.
     """
 
@@ -53,7 +54,7 @@ class ForceProblem:
     wi: float
     wrench_N: np.ndarray
     force_unit: str = "N"
-    torsion_length_m: float = 0.0
+    torsion_length_m: float | np.ndarray = 0.0
     names: tuple[str, ...] = field(default=())
 
     def __post_init__(self):

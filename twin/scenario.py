@@ -75,6 +75,10 @@ Weight = Annotated[float, Field(strict=True, ge=WEIGHT_RANGE[0], le=WEIGHT_RANGE
                                 allow_inf_nan=False)]
 
 
+PadSize = Annotated[float, Field(strict=True, gt=0, le=2.0, allow_inf_nan=False)]
+"""A pad plate's side: at most 2 m (a pad is a hand's width, not a wall)."""
+
+
 class _Table(StrictTable):
     """A scenario table: unknown fields refused, strict numbers (:class:`StrictTable`)."""
 
@@ -90,8 +94,34 @@ def _length_check(names: str):
     return check
 
 
+class WallFrame(_Table):
+    """A ring frame (stiffener) of the part's wall, ``[[part.frames]]``."""
+
+    axial_m: Length = Field(description="Axial station along X0, object frame [m]")
+    area_m2: Annotated[float, Field(strict=True, gt=0, le=1.0, allow_inf_nan=False)] = Field(
+        description="Cross-section area [m^2]")
+    inertia_m4: Annotated[float, Field(strict=True, gt=0, le=1.0, allow_inf_nan=False)] = Field(
+        description="Second moment of area for in-plane (ovalising) bending [m^4]")
+
+
+ALUMINIUM_E_PA = 72.4e9
+ALUMINIUM_NU = 0.33
+"""The wall's defaults: aluminium 2024-T3 sheet, E = 10.5e3 ksi and nu = 0.33 (MIL-HDBK-5J,
+Table 3.2.3.0(b)); a steel or composite wall gives its own."""
+
+STRESS_SAFETY_FACTOR = 1.5
+"""The default factor of safety on the wall's allowable stress: the aerospace factor of safety
+of 1.5 (14 CFR 25.303, CS 25.303)."""
+
+
 class Part(_Table):
-    """The clamped part, a cylinder about X0."""
+    """The clamped part, a cylinder about X0.
+
+    The wall fields (``wall_thickness_m`` and the rest) make the part a thin wall
+    (:mod:`twin.wall`); without ``wall_thickness_m`` it is rigid. The bounds
+    (``max_radial_deflection_m``, ``allowable_stress_Pa``, ``allowable_contact_pressure_Pa``)
+    are None by default: unbounded.
+    """
 
     radius_m: Annotated[float, Field(strict=True, ge=0.01, le=100.0, allow_inf_nan=False)] = Field(
         description="Nominal radius R [m], 0.01 to 100"
@@ -105,7 +135,63 @@ class Part(_Table):
         (0.0, 0.0, 0.0), description="Centre of mass in the object frame [m]"
     )
 
+    # the thin wall (twin.wall) and the upper bounds on the clamp forces (twin.bounded)
+    wall_thickness_m: (
+        Annotated[float, Field(strict=True, gt=0, le=10.0, allow_inf_nan=False)] | None
+    ) = Field(None, description="Wall thickness h [m]; None: a rigid part (needs length_m)")
+    youngs_modulus_Pa: Annotated[float, Field(strict=True, gt=0, le=1e13,
+                                              allow_inf_nan=False)] = Field(
+        ALUMINIUM_E_PA, description="Wall's Young's modulus E [Pa] (default aluminium 2024-T3, "
+        "MIL-HDBK-5J)")
+    poisson_ratio: Annotated[float, Field(strict=True, gt=-1.0, lt=0.5,
+                                          allow_inf_nan=False)] = Field(
+        ALUMINIUM_NU, description="Wall's Poisson ratio nu (default aluminium, 0.33)")
+    frames: list[WallFrame] = Field(default_factory=list,
+                                    description="Ring frames of the wall (needs the wall)")
+    max_radial_deflection_m: Annotated[float, Field(strict=True, gt=0, le=1.0,
+                                                    allow_inf_nan=False)] | None = Field(
+        None, description="Largest radial deflection of the wall at a pad [m] (needs the "
+        "wall); None: unbounded")
+    allowable_stress_Pa: Annotated[float, Field(strict=True, gt=0, le=1e12,
+                                                allow_inf_nan=False)] | None = Field(
+        None, description="Allowable von Mises stress of the wall at a pad [Pa] (needs the "
+        "wall), divided by stress_safety_factor; None: unbounded")
+    stress_safety_factor: Annotated[float, Field(strict=True, ge=1.0, le=100.0,
+                                                 allow_inf_nan=False)] = Field(
+        STRESS_SAFETY_FACTOR, description="Factor of safety on allowable_stress_Pa (default "
+        "1.5, 14 CFR 25.303)")
+    allowable_contact_pressure_Pa: Annotated[float, Field(strict=True, gt=0, le=1e10,
+                                                          allow_inf_nan=False)] | None = Field(
+        None, description="Largest skin pressure under a pad's felt [Pa]; None: unbounded (no "
+        "default: a paint system's or a composite skin's bearing allowable is the part "
+        "maker's figure)")
+
     _com_length = field_validator("center_of_mass_m", mode="before")(_length_check("x, y, z"))
+
+    @model_validator(mode="after")
+    def _wall_fields_need_the_wall(self):
+        if self.wall_thickness_m is None:
+            for name in ("max_radial_deflection_m", "allowable_stress_Pa"):
+                if getattr(self, name) is not None:
+                    raise _FieldError(f"part.{name}", "bounds the wall: it needs "
+                                      "part.wall_thickness_m (the part is rigid without it)")
+            if self.frames:
+                raise _FieldError("part.frames", "stiffen the wall: they need "
+                                  "part.wall_thickness_m (the part is rigid without it)")
+            return self
+        if self.length_m is None:
+            raise _FieldError("part.wall_thickness_m", "a thin wall needs part.length_m (the "
+                              "shell is simply supported at its two ends)")
+        if self.wall_thickness_m >= 0.5 * self.radius_m:
+            raise _FieldError("part.wall_thickness_m", f"{show(self.wall_thickness_m)} m is not "
+                              f"a thin wall on a {show(self.radius_m)} m radius (at most half "
+                              "of it; thin-shell theory wants R/h >= 10)")
+        for i, frame in enumerate(self.frames):
+            if abs(frame.axial_m) >= 0.5 * self.length_m:
+                raise _FieldError(f"part.frames[{i}].axial_m", f"{show(frame.axial_m)} m is "
+                                  f"outside the part (|x| < {show(0.5 * self.length_m)} m, "
+                                  "half of part.length_m)")
+        return self
 
     @model_validator(mode="after")
     def _deviation_smaller_than_radius(self):
@@ -141,11 +227,24 @@ class Fixture(_Table):
     """The ring fixture: friction, contact model and clamps."""
 
     mu: Finite = Field(description="Friction coefficient at every pad")
-    contact_model: Literal["frictionless", "point", "soft"] = "point"
+    contact_model: Literal["frictionless", "point", "soft", "patch"] = Field(
+        "point", description="patch: soft contact with e from the felt patch (twin.contact)")
     soft_contact_length_m: Annotated[float, Field(strict=True, gt=0, le=10.0,
                                                   allow_inf_nan=False)] = Field(
         0.03, description="Pad length e of the soft-contact torsion limit [m], at most 10"
     )
+    # the pad and its felt (twin.contact.patch: Pad, Felt; defaults as there, docs/contact.md)
+    pad_length_m: PadSize = Field(0.160, description="Pad plate's axial length L [m]")
+    pad_width_m: PadSize = Field(0.125, description="Pad plate's circumferential width W [m]")
+    pad_radius_m: Annotated[float, Field(strict=True, gt=0, le=MAX_LENGTH_M,
+                                         allow_inf_nan=False)] | None = Field(
+        None, description="Radius R_p of a curved pad, concave towards the part [m]; None: flat")
+    felt_modulus_Pa: Annotated[float, Field(strict=True, gt=0, le=1e11,
+                                            allow_inf_nan=False)] = Field(
+        1.0e7, description="Felt's compression modulus E_0 [Pa] (Winkler layer)")
+    felt_thickness_m: Annotated[float, Field(strict=True, gt=0, le=0.5,
+                                             allow_inf_nan=False)] = Field(
+        0.005, description="Felt's free thickness t [m]")
     tangent_convention: Literal["right-handed", "paper"] = "right-handed"
     clamps: list[Clamp] = Field(min_length=1)
 
@@ -286,6 +385,44 @@ class Scenario(_Table):
         """w = wrench - L_weight, (6,) [N, N m]."""
         return np.asarray(self.load.wrench, dtype=float) - self.weight_wrench_N()
 
+    @property
+    def has_wall(self) -> bool:
+        """True when the part is a thin wall (``part.wall_thickness_m`` given)."""
+        return self.part.wall_thickness_m is not None
+
+    def wall(self):
+        """The part's :class:`~twin.wall.Wall`, or None for a rigid part."""
+        part = self.part
+        if part.wall_thickness_m is None or part.length_m is None:
+            return None
+        from .wall import Frame, Wall
+
+        return Wall(radius_m=part.radius_m, length_m=part.length_m,
+                    thickness_m=part.wall_thickness_m,
+                    youngs_modulus_Pa=part.youngs_modulus_Pa, poisson_ratio=part.poisson_ratio,
+                    frames=tuple(Frame(f.axial_m, f.area_m2, f.inertia_m4)
+                                 for f in part.frames))
+
+    def layout(self):
+        """The clamps' :class:`~twin.wall.Layout` (angles and axial positions)."""
+        from .wall import Layout
+
+        return Layout(tuple(np.radians(self.angles_deg)),
+                      tuple(c.axial_m for c in self.fixture.clamps))
+
+    def pad(self):
+        """The pad plate, :class:`~twin.contact.patch.Pad`."""
+        from .contact.patch import Pad
+
+        f = self.fixture
+        return Pad(f.pad_length_m, f.pad_width_m, f.pad_radius_m)
+
+    def felt(self):
+        """The felt layer, :class:`~twin.contact.felt.Felt` (linear)."""
+        from .contact.felt import Felt
+
+        return Felt(self.fixture.felt_modulus_Pa, self.fixture.felt_thickness_m)
+
     def frames(self) -> ContactFrames:
         clamps = self.fixture.clamps
         return ring_frames(
@@ -295,8 +432,12 @@ class Scenario(_Table):
             self.fixture.tangent_convention,
         )
 
-    def problem(self, wrench_N=None) -> ForceProblem:
-        """The force problem of this scenario (optionally with another load w [N, N m])."""
+    def problem(self, wrench_N=None, torsion_length_m=None) -> ForceProblem:
+        """The force problem of this scenario (optionally with another load w [N, N m]).
+
+        ``torsion_length_m``: e per clamp, (N,) [m], for the ``patch`` model (the pipeline's
+        rounds settle it, :mod:`twin.bounded.patch`); default ``soft_contact_length_m``.
+        """
         return ForceProblem(
             frames=self.frames(),
             model=contact_model(self.fixture.contact_model),
@@ -305,7 +446,8 @@ class Scenario(_Table):
             wi=self.objective.wi,
             wrench_N=self.wrench_N if wrench_N is None else wrench_N,
             force_unit=self.force_unit,
-            torsion_length_m=self.fixture.soft_contact_length_m,
+            torsion_length_m=(self.fixture.soft_contact_length_m if torsion_length_m is None
+                              else np.asarray(torsion_length_m, dtype=float)),
             names=self.clamp_names,
         )
 

@@ -18,6 +18,7 @@ model            k  contact-frame components (columns of G_i)
 ``frictionless`` 0  f_z (normal)
 ``point``        2  f_z, f_t1, f_t2 (Eq. 1: ||(f_t1, f_t2)|| <= mu f_z)
 ``soft``         3  f_z, f_t1, f_t2, m/e (elliptic: ||(f_t1, f_t2, m/e)|| <= mu f_z)
+``patch``        3  as ``soft``, e per contact from the felt patch at its normal force
 =============== === ===================================================
 
 For soft contact the torsional moment m about the normal enters scaled by the
@@ -51,6 +52,7 @@ CONTACT_MODELS: dict[str, ContactModel] = {
     "frictionless": ContactModel("frictionless", 0),
     "point": ContactModel("point", 2),
     "soft": ContactModel("soft", 3),
+    "patch": ContactModel("patch", 3),
 }
 
 
@@ -71,7 +73,7 @@ def wrench_basis(
     normals: np.ndarray,
     tangents_1: np.ndarray,
     tangents_2: np.ndarray,
-    torsion_length_m: float = 0.0,
+    torsion_length_m: float | np.ndarray = 0.0,
 ) -> np.ndarray:
     r"""Wrench bases :math:`G_i` of Eq. 3 for all contacts.
 
@@ -88,7 +90,8 @@ def wrench_basis(
         normals: Inward unit normals z_i, (N, 3).
         tangents_1: First unit tangents, (N, 3).
         tangents_2: Second unit tangents, (N, 3).
-        torsion_length_m: Pad length e of soft contact [m].
+        torsion_length_m: Pad length e of soft contact [m]: one for all, or (N,) one per
+            contact (the ``patch`` model's e from :mod:`twin.contact.patch`).
 
     Returns:
         G blocks, (N, 6, k + 1): column j maps contact component j [N] to the
@@ -104,7 +107,7 @@ def wrench_basis(
                                          ).transpose(0, 2, 1)
     if model.k == 3:
         blocks[:, :3, 3] = 0.0
-        blocks[:, 3:, 3] = torsion_length_m * normals
+        blocks[:, 3:, 3] = np.asarray(torsion_length_m, dtype=float)[..., None] * normals
     return blocks
 
 

@@ -38,6 +38,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("scenario", "feasibility", "holding", "initial"),
     ("solvers",),
     ("objectives",),
+    ("bounded",),
     ("pipeline",),
     ("report", "comparison", "forward", "motion"),
     ("setpoints",),
