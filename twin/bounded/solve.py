@@ -30,6 +30,11 @@ from .bounds import FIELDS, RELIEF, PartBounds
 from .socp import ConeAnswer, ConeRows, cone_program
 
 
+ACCEPT_RESIDUAL = 1e-7
+"""Largest Clarabel residual max(r_prim, r_dual) of a converged answer (its tolerances are
+1e-10; "AlmostSolved" answers within this are kept)."""
+
+
 class BoundExceeded(InfeasibleLoad):
     """The friction cones (and the arms) hold the load, but not within the skin's or the
     wall's bounds.
@@ -165,7 +170,9 @@ def result_of(problem: ForceProblem, answer: ConeAnswer, start: np.ndarray, *, k
     history = History()
     history.append(start, float(phi(start, problem.mu, problem.wp, problem.wi)), 0.0)
     history.append(x, float(answer.phi), 1.0)
-    converged = answer.status == "Solved" and bool(is_interior(x, problem.mu))
+    # Clarabel's "AlmostSolved" (its reduced tolerances) with residuals still small is an answer
+    converged = (answer.solved and answer.residual <= ACCEPT_RESIDUAL
+                 and bool(is_interior(x, problem.mu)))
     return ForceResult(
         problem=problem, x=x, objective=float(answer.phi), converged=converged,
         status="converged" if converged else "stalled", message=message,
