@@ -11,7 +11,9 @@ thin wall) into the objectives:
 - :mod:`.case`: one load case with ``contact_model = "patch"``'s rounds (e from the patch at
   each normal force) and the report (:class:`PartReport`: JSON ``part``, ``contact_patch``,
   ``radial_deflection_m``);
-- :mod:`.window`: the pressure window per clamp (``twin window``).
+
+:mod:`twin.window` (above :mod:`twin.setpoints`, whose load cases and regulator groups it
+reads) gives the pressure window per clamp (``twin window``).
 
 Layer: above :mod:`twin.objectives`, below :mod:`twin.pipeline` (which calls
 :func:`solve_case` when :func:`needs_bounded`).

@@ -87,7 +87,7 @@ class ConeAnswer:
     Attributes:
         x: Contact components, (N, k + 1) [objective unit] (None when not solved).
         t: The t of the program (minimised, or the fixed value given), or None.
-        phi: Eq. 14 at x (minimise="phi"), else nan.
+        phi: Eq. 14 at x (minimise="phi"), q . x (a vector q), else nan.
         status: Clarabel's status (``"Solved"``, ``"PrimalInfeasible"``, ...).
         iterations: Its interior-point iterations.
         solve_time_s: Its time [s].
@@ -122,7 +122,8 @@ def cone_program(problem: ForceProblem, rows: ConeRows | None = None, *,
     Args:
         problem: The force problem (G, mu, weights, w).
         rows: Extra constraints; their t coefficients need ``t`` (phi) or become the variable.
-        minimise: ``"phi"`` or ``"t"``.
+        minimise: ``"phi"``, ``"t"``, or a vector q (N (k + 1),): min q . x over the closed
+            cones with t pinned at ``t`` (default 0).
         t: The rows' t when minimising phi (default 0: rows with e != 0 read A x <= b).
         tolerance: Clarabel's tolerances.
     """
@@ -133,8 +134,11 @@ def cone_program(problem: ForceProblem, rows: ConeRows | None = None, *,
     mu, wp, wi = problem.mu, problem.wp, problem.wi
     nx = N * size
     rows = ConeRows.empty(nx) if rows is None else rows
-    phi_vars = minimise == "phi"
-    # variables: x, then (phi) rho, s_a, s_u, s_v per contact, or (t) t
+    linear = None if isinstance(minimise, str) else np.asarray(minimise, float).ravel()
+    if linear is None and minimise not in ("phi", "t"):
+        raise ValueError(f"minimise must be 'phi', 't' or a vector, not {minimise!r}")
+    phi_vars = isinstance(minimise, str) and minimise == "phi"
+    # variables: x, then (phi) rho, s_a, s_u, s_v per contact, or (t, linear) t
     if phi_vars:
         rho, sa, su, sv = (nx + j * N for j in range(4))
         n_vars = nx + 4 * N
@@ -156,7 +160,11 @@ def cone_program(problem: ForceProblem, rows: ConeRows | None = None, *,
     for w_row, rhs in zip(problem.G, problem.wrench):
         A_rows.append(np.concatenate([w_row, np.zeros(n_vars - nx)]))
         b.append(float(rhs))
-    cones.append(clarabel.ZeroConeT(6))
+    zeros = 6
+    if linear is not None:  # t pinned at the value given (0: rows read A x <= b)
+        row([(t_col, 1.0)], 0.0 if t is None else float(t))
+        zeros += 1
+    cones.append(clarabel.ZeroConeT(zeros))
     # linear rows A x <= b + e t
     if len(rows.b):
         for a_r, b_r, e_r in zip(rows.A, rows.b, rows.e):
@@ -217,6 +225,8 @@ def cone_program(problem: ForceProblem, rows: ConeRows | None = None, *,
         if size > 1:
             q[su:su + N] = wi
             q[sv:sv + N] = wi
+    elif linear is not None:
+        q[:nx] = linear
     else:
         q[t_col] = 1.0
     settings = clarabel.DefaultSettings()
@@ -242,7 +252,7 @@ def cone_program(problem: ForceProblem, rows: ConeRows | None = None, *,
         value = float(eq14(x, mu, wp, wi))
         t_out = t
     else:
-        value = float("nan")
+        value = float("nan") if linear is None else float(linear @ z[:nx])
         t_out = float(z[t_col])
     return ConeAnswer(x, t_out, value, status, int(solution.iterations), elapsed, residual,
                       np.asarray(solution.z)[:6].copy())

@@ -98,7 +98,8 @@ def bound_rows(bounds: PartBounds, scaled_by_t: bool = False) -> ConeRows:
     return rows
 
 
-def _merge(a: ConeRows, b: ConeRows) -> ConeRows:
+def merge_rows(a: ConeRows, b: ConeRows) -> ConeRows:
+    """The rows of a and b together."""
     out = a.add(b.A, b.b, b.e) if len(b.b) else a
     return out.add_cones(b.socs, scaled_by_t=b.socs_t) if b.socs else out
 
@@ -114,7 +115,7 @@ def diagnose(problem: ForceProblem, bounds: PartBounds, fixed: ConeRows | None =
     None when t* <= 1 (the bounds can be met)."""
     rows = bound_rows(bounds, scaled_by_t=True)
     if fixed is not None:
-        rows = _merge(rows, fixed)
+        rows = merge_rows(rows, fixed)
     least = cone_program(problem, rows, minimise="t")
     if not least.solved or least.x is None or least.t is None:
         return None
@@ -243,7 +244,7 @@ def solve_hardware(problem: ForceProblem, kind: str, arms, gravity_mps2: Any, in
         else:
             capacity = capacity_rows(problem, cmap, scale=1.0 - CAPACITY_RESERVE)
             fixed = ConeRows.empty(N * size).add_rows(capacity, size, N)
-            answer = cone_program(problem, _merge(limits, fixed))
+            answer = cone_program(problem, merge_rows(limits, fixed))
             _raise_for(problem, bounds, answer, fixed, kind)
         _raise_for(problem, bounds, answer, None, kind)
         object.__setattr__(answer, "t", float(least.t))  # the least peak, for the report

@@ -50,6 +50,7 @@ VERBS: dict[str, tuple[str, str]] = {
     "study": ("study", "a what-if study: parameter sweep to tables, plots and recordings"),
     "record": ("record", "regenerate the Rerun recordings of the shipped scenarios"),
     "hold": ("hold", "is the part held at the set pressures? (the forward twin)"),
+    "window": ("window", "the pressure window per clamp: what holds, what skin, wall, arm allow"),
     "roll": ("roll", "roll the part with inertia, valves and force control: does a pad slip?"),
     "docs": ("docs", "regenerate the numbers, tables and figures the docs quote, from runs"),
 }

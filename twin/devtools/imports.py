@@ -41,7 +41,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("bounded",),
     ("pipeline",),
     ("report", "comparison", "forward", "motion"),
-    ("setpoints",),
+    ("setpoints", "window"),
     ("dynamics",),
     ("record", "fmu", "study", "paper"),
     ("cli", "devtools", "docs"),
