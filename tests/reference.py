@@ -13,10 +13,12 @@ import cvxpy as cp
 import numpy as np
 
 
-def reference_solve(problem, with_status: bool = False):
+def reference_solve(problem, with_status: bool = False, extra=None):
     """(phi*, x*) from cvxpy, or (None, None) if the SDP reports infeasible.
 
     With ``with_status``, also cvxpy's status (``"optimal"`` or ``"optimal_inaccurate"``).
+    ``extra``: a function of the cvxpy variable x (N, k + 1) returning more constraints (the
+    part's bounds of issue 23, written by the test in its own terms).
     """
     count, size = problem.count, problem.size
     x = cp.Variable((count, size))
@@ -44,6 +46,8 @@ def reference_solve(problem, with_status: bool = False):
         cost = cost + problem.wp * cp.trace(P) + problem.wi * cp.tr_inv(P)
     wrench = sum(problem.blocks[i] @ x[i] for i in range(count))
     constraints.append(wrench == problem.wrench)
+    if extra is not None:
+        constraints += list(extra(x))
     prob = cp.Problem(cp.Minimize(cost), constraints)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # "solution may be inaccurate": reported in the status
