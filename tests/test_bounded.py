@@ -14,6 +14,7 @@ from pathlib import Path
 import cvxpy as cp
 import numpy as np
 import pytest
+from reference import reference_solve
 
 from twin.contact.patch import felt_patch
 from twin.errors import ScenarioError
@@ -21,8 +22,6 @@ from twin.pipeline import run
 from twin.scenario import load_scenario, scenario_from_dict
 from twin.wall import Footprint, wall_influence
 from twin.wall.influence import wall_basis
-
-from reference import reference_solve
 
 ROOT = Path(__file__).resolve().parents[1]
 EXPERIMENT = ROOT / "scenarios" / "experiment-2t.toml"

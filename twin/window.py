@@ -20,9 +20,10 @@ Over the load cases of the scenario (its own load; with a ``[hold]`` table, the 
       \quad\text{s.t.}\quad G x = w,\ \|t_j\| \le \mu f_{jz},\ \text{bounds},\
       -F_{\text{ret},j}^\text{rated} \le F_{\text{cyl},j} \le F_{\text{clamp},j}^\text{rated},
 
-  a second-order cone program (:func:`twin.bounded.socp.cone_program`), solved at the arms' pose of its
-  own answer (:func:`twin.objectives.pose.settle`). Its cause is the bound met at the answer:
-  clamp i's own first (its skin, felt, rating), else the wall's at the pad where it binds.
+  a second-order cone program (:func:`twin.bounded.socp.cone_program`), solved at the arms'
+  pose of its own answer (:func:`twin.objectives.pose.settle`). Its cause is the bound met at
+  the answer: clamp i's own first (its skin, felt, rating), else the wall's at the pad where it
+  binds.
 
 The window is non-empty exactly when low <= high: the ``min-pressure`` answer is one of the
 forces the high end maximises over, so a window is empty only when no holding force meets
@@ -35,6 +36,7 @@ Pressures in Pa (gauge), the reports beside them in bar.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+
 import numpy as np
 
 from .bounded.bounds import PartBounds
@@ -199,8 +201,9 @@ def _high(scenario: Scenario, problem, bounds: PartBounds, arms, gravity, x_star
     rod = own.rod_force_N(problem.to_object_frame(x))
     rating = np.where(rod >= 0, rod / arrays.rated_clamp_N, -rod / arrays.rated_return_N)
     for j in np.flatnonzero(rating >= 1.0 - 1e-4):
-        causes.append((int(j), f"arm rating at {problem.names[j]} "
-                               f"({arrays.rated_clamp_N[j] / 1e3:.3g} kN rod force)"))
+        rating_text = (f"arm rating at {problem.names[j]} "
+                       f"({arrays.rated_clamp_N[j] / 1e3:.3g} kN rod force)")
+        causes.append((int(j), rating_text))
     causes.sort(key=lambda c: c[0] != i)
     return pressure, causes[0][1] if causes else "friction cones"
 

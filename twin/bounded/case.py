@@ -99,7 +99,8 @@ class PartReport:
             for i, c in enumerate(clamps):
                 c["contact_patch"] = {
                     "width_m": float(p.width_m[i]), "length_m": float(p.length_m[i]),
-                    "area_m2": float(p.area_m2[i]), "peak_pressure_Pa": float(p.peak_pressure_Pa[i]),
+                    "area_m2": float(p.area_m2[i]),
+                    "peak_pressure_Pa": float(p.peak_pressure_Pa[i]),
                     "centre_of_pressure_m": p.centre_of_pressure_m[i].tolist(),
                     "torsion_length_m": float(p.torsion_length_m[i])}
         return top, clamps

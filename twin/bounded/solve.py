@@ -29,7 +29,6 @@ from ..solvers.result import ForceResult, History
 from .bounds import FIELDS, RELIEF, PartBounds
 from .socp import ConeAnswer, ConeRows, cone_program
 
-
 ACCEPT_RESIDUAL = 1e-7
 """Largest Clarabel residual max(r_prim, r_dual) of a converged answer (its tolerances are
 1e-10; "AlmostSolved" answers within this are kept)."""
