@@ -143,7 +143,11 @@ def run(
         return Outcome(scenario, problem, infeasible=exc, arms=model, gravity_mps2=gravity,
                        objective_kind=kind)
     outcome = _finish(scenario, problem, result, model, gravity, capacity, margin)
-    return outcome if part is None else replace(outcome, part=part)
+    if part is None:
+        return outcome
+    from .bounded import with_bounded_capacity
+
+    return with_bounded_capacity(replace(outcome, part=part))
 
 
 def _needs_bounded(scenario: Scenario) -> bool:

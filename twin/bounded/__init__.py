@@ -20,7 +20,7 @@ Layer: above :mod:`twin.objectives`, below :mod:`twin.pipeline` (which calls
 """
 
 from .bounds import FAMILIES, PartBounds, part_bounds
-from .case import PartReport, needs_bounded, solve_case
+from .case import PartReport, needs_bounded, solve_case, with_bounded_capacity
 from .solve import BoundExceeded, solve_hardware, solve_paper
 
 __all__ = [
@@ -33,4 +33,5 @@ __all__ = [
     "solve_case",
     "solve_hardware",
     "solve_paper",
+    "with_bounded_capacity",
 ]

@@ -206,3 +206,24 @@ def solve_case(scenario: Scenario, *, wrench_N=None, kind: str = "paper", model=
     patch = felt_patch(normal, scenario.contact_radii_m, scenario.pad(), scenario.felt())
     result.message += f"; patch model: e settled in {rounds} rounds (to {moved:.1e} m)"
     return problem, result, PartReport(problem.names, bounds, result.x, patch, rounds)
+
+
+def with_bounded_capacity(outcome):
+    """The outcome with its capacity report's least supply pressure taken within the part's
+    bounds (the bounded ``min-pressure`` answer's peak): without them the least-pressure forces
+    may break a bound that the objective's own answer meets. Unchanged without bounds, arms or
+    a capacity report, or when the report came from a bounded ``min-pressure`` solve itself."""
+    from dataclasses import replace
+
+    part, capacity, arms = outcome.part, outcome.capacity, outcome.arms
+    if part is None or capacity is None or arms is None or not part.bounds.any:
+        return outcome
+    if outcome.result is None or outcome.result.method == "clarabel" and (
+            outcome.objective_kind == "min-pressure"):
+        return outcome
+    least = solve_hardware(outcome.problem, "min-pressure", arms, outcome.gravity_mps2,
+                           outcome.result, part.bounds)
+    if least.capacity is None:
+        return outcome
+    bounded = least.capacity.min_supply_pressure_Pa
+    return replace(outcome, capacity=replace(capacity, min_supply_pressure_Pa=bounded))
