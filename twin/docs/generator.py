@@ -24,6 +24,7 @@ MARKDOWN = ("README.md", "docs/*.md")
 """The files (globs, relative to the project root) scanned for regions."""
 
 SECTION_MODULES = ("twin.docs.sections.solve", "twin.docs.sections.studies",
+                   "twin.docs.sections.contact",
                    "twin.docs.sections.speed", "twin.docs.sections.paper",
                    "twin.docs.sections.recordings")
 """Modules whose import registers the sections (add yours here)."""
