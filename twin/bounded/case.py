@@ -154,12 +154,41 @@ def _inner(problem: ForceProblem, bounds: PartBounds, kind: str, model, gravity,
     return solve_hardware(problem, kind, model, gravity, init, bounds)
 
 
+_TABLES: dict[tuple, Any] = {}
+"""PatchTables by (local radii, pad, felt): built once per pad type and process."""
+
+
 def patch_table(scenario: Scenario):
     """The scenario's pads on a grid of normal forces (:class:`twin.contact.table.PatchTable`),
-    untilted (the wrist adapts the pad to the part's tangent plane)."""
+    untilted (the wrist adapts the pad to the part's tangent plane). Pads of one local radius
+    share one row (built once, kept in memory per radii, pad and felt)."""
     from ..contact.table import PatchTable
 
-    return PatchTable.build(scenario.contact_radii_m, scenario.pad(), scenario.felt())
+    radii = np.round(scenario.contact_radii_m, 12)
+    pad, felt = scenario.pad(), scenario.felt()
+    key = (tuple(radii), pad, felt)
+    if key not in _TABLES:
+        unique, index = np.unique(radii, return_inverse=True)
+        one = PatchTable.build(unique, pad, felt)
+        _TABLES[key] = PatchTable(
+            normal_force_N=one.normal_force_N[index], torsion_length_m=one.torsion_length_m[index],
+            centre_of_pressure_m=one.centre_of_pressure_m[index],
+            peak_pressure_Pa=one.peak_pressure_Pa[index], width_m=one.width_m[index],
+            torsional_stiffness_Nm_per_rad=one.torsional_stiffness_Nm_per_rad[index],
+            top_compression_m=one.top_compression_m, felt=one.felt, grid=one.grid[index])
+    return _TABLES[key]
+
+
+def with_torsion(problem: ForceProblem, torsion_length_m: np.ndarray) -> ForceProblem:
+    """The same fixture and load with another e per contact: the frames, names and rank check
+    kept, the matrices that depend on e (G_i, G, its range, the core's struct, the squeeze)
+    built again on first use."""
+    new = object.__new__(ForceProblem)
+    new.__dict__.update({k: v for k, v in problem.__dict__.items()
+                         if k not in ("blocks", "G", "range_basis", "rank", "squeeze")
+                         and not k.startswith("_core_")})
+    new.__dict__["torsion_length_m"] = np.asarray(torsion_length_m, dtype=float)
+    return new
 
 
 def solve_case(scenario: Scenario, *, wrench_N=None, kind: str = "paper", model=None,
@@ -181,13 +210,12 @@ def solve_case(scenario: Scenario, *, wrench_N=None, kind: str = "paper", model=
         result = _inner(problem, bounds, kind, model, gravity, method, init, tol, max_iter,
                         callback)
         return problem, result, PartReport(problem.names, bounds, result.x)
-    from ..contact.patch import felt_patch
-
     table = patch_table(scenario)
     e = np.full(problem.count, scenario.fixture.soft_contact_length_m)
     start = init
+    first = scenario.problem(wrench_N=wrench_N, torsion_length_m=e)
     for rounds in range(1, MAX_ROUNDS + 1):
-        problem = scenario.problem(wrench_N=wrench_N, torsion_length_m=e)
+        problem = first if rounds == 1 else with_torsion(first, e)
         result = _inner(problem, bounds, kind, model, gravity, method, start, tol, max_iter,
                         callback)
         normal = np.maximum(result.normal_forces_N, 0.0)
@@ -203,9 +231,27 @@ def solve_case(scenario: Scenario, *, wrench_N=None, kind: str = "paper", model=
             break
         e = e_new
         start = result if method == "newton" else init
-    patch = felt_patch(normal, scenario.contact_radii_m, scenario.pad(), scenario.felt())
     result.message += f"; patch model: e settled in {rounds} rounds (to {moved:.1e} m)"
+    patch = _LazyPatch(normal, scenario.contact_radii_m, scenario.pad(), scenario.felt())
     return problem, result, PartReport(problem.names, bounds, result.x, patch, rounds)
+
+
+class _LazyPatch:
+    """The felt patch at the answer's normal forces, solved when first read (a report's, not
+    the solve's cost: 1.5 ms for 8 pads)."""
+
+    def __init__(self, normal_N, radii_m, pad, felt):
+        self._args = (normal_N, radii_m, pad, felt)
+        self._result = None
+
+    def __getattr__(self, name: str):
+        if name.startswith("_"):
+            raise AttributeError(name)
+        if self._result is None:
+            from ..contact.patch import felt_patch
+
+            self._result = felt_patch(*self._args)
+        return getattr(self._result, name)
 
 
 def with_bounded_capacity(outcome):
