@@ -31,6 +31,7 @@ Shapes: N clamps, k + 1 components each; a row acts on ``x.ravel()`` (N (k + 1),
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -72,6 +73,7 @@ class PartBounds:
             (sigma_x, sigma_theta, tau), or None (rigid part).
         max_stress_Pa: The allowable over the safety factor [Pa], or None (unbounded).
         von_mises_factor: F with F^T F the von Mises form, (3, 3).
+        influence: The wall's :class:`~twin.wall.WallInfluence` (ovalisation plots), or None.
     """
 
     names: tuple[str, ...]
@@ -85,6 +87,7 @@ class PartBounds:
     stress_rows: np.ndarray | None = None
     max_stress_Pa: float | None = None
     von_mises_factor: np.ndarray | None = None
+    influence: Any = None
 
     @property
     def count(self) -> int:
@@ -210,7 +213,7 @@ def part_bounds(scenario: Scenario, problem: ForceProblem, influence=None) -> Pa
         felt_cap = felt.pressure(felt.allowed_compression_m) <= part.allowable_contact_pressure_Pa
         cause = tuple("felt compression" if felt_cap else "contact pressure" for _ in radii)
         normal_max = np.asarray(limit, float) / problem.scale
-    D = S = F = None
+    D = S = F = inf = None
     if scenario.has_wall:
         from ..wall import VON_MISES_FACTOR
         from ..wall.influence import wall_basis
@@ -224,4 +227,4 @@ def part_bounds(scenario: Scenario, problem: ForceProblem, influence=None) -> Pa
                   else part.allowable_stress_Pa / part.stress_safety_factor)
     return PartBounds(problem.names, problem.size, problem.scale, normal_max, cause,
                       part.allowable_contact_pressure_Pa, D, part.max_radial_deflection_m, S,
-                      max_stress, F)
+                      max_stress, F, inf)

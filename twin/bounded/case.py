@@ -14,7 +14,7 @@ rounds and returns the problem solved, the result and a :class:`PartReport`: the
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -25,6 +25,9 @@ from ..solvers import solve
 from ..solvers.result import ForceResult
 from .bounds import PartBounds, part_bounds
 from .solve import solve_hardware, solve_paper
+
+OutcomeT = TypeVar("OutcomeT")
+"""A :class:`twin.pipeline.Outcome` (the pipeline is the layer above)."""
 
 E_RTOL = 1e-9
 """The patch rounds stop when max |e_new - e| <= E_RTOL max e."""
@@ -254,22 +257,24 @@ class _LazyPatch:
         return getattr(self._result, name)
 
 
-def with_bounded_capacity(outcome):
+def with_bounded_capacity(outcome: OutcomeT) -> OutcomeT:
     """The outcome with its capacity report's least supply pressure taken within the part's
     bounds (the bounded ``min-pressure`` answer's peak): without them the least-pressure forces
     may break a bound that the objective's own answer meets. Unchanged without bounds, arms or
     a capacity report, or when the report came from a bounded ``min-pressure`` solve itself."""
     from dataclasses import replace
 
-    part, capacity, arms = outcome.part, outcome.capacity, outcome.arms
+    o: Any = outcome
+    part, capacity, arms = o.part, o.capacity, o.arms
     if part is None or capacity is None or arms is None or not part.bounds.any:
         return outcome
-    if outcome.result is None or outcome.result.method == "clarabel" and (
-            outcome.objective_kind == "min-pressure"):
+    if o.result is None or o.result.method == "clarabel" and (
+            o.objective_kind == "min-pressure"):
         return outcome
-    least = solve_hardware(outcome.problem, "min-pressure", arms, outcome.gravity_mps2,
-                           outcome.result, part.bounds)
+    least = solve_hardware(o.problem, "min-pressure", arms, o.gravity_mps2, o.result,
+                           part.bounds)
     if least.capacity is None:
         return outcome
     bounded = least.capacity.min_supply_pressure_Pa
-    return replace(outcome, capacity=replace(capacity, min_supply_pressure_Pa=bounded))
+    out: OutcomeT = replace(o, capacity=replace(capacity, min_supply_pressure_Pa=bounded))
+    return out

@@ -23,6 +23,8 @@ def add_parser(subparsers) -> None:
         "rating; over the scenario's load cases (its load, and its [hold] cases).")
     p.add_argument("scenario", help="scenario TOML file")
     p.add_argument("--json", metavar="OUT.json", help="also write the window as JSON")
+    p.add_argument("--rrd", metavar="PATH.rrd",
+                   help="also write a Rerun recording (the window as bars per clamp)")
     p.set_defaults(run=run)
 
 
@@ -41,6 +43,10 @@ def run(args: argparse.Namespace) -> int:
     empty = window.empty
     if args.json:
         write_json(args.json, {"scenario": scenario.name, **window.json()})
+    if args.rrd:
+        from ..record.part import record_window
+
+        print(f"recording: {record_window(args.rrd, scenario, window)}")
     if empty:
         print(f"empty window: {', '.join(empty)} (the least pressure that holds is above the "
               "greatest the skin, the wall and the arm allow)")

@@ -22,6 +22,7 @@ from ..errors import RecordingInputError
 from ..progress import Stages
 from . import arms as arm_log
 from . import blueprint, charts, forces, scene, series, textlog
+from . import part as part_log
 from .setting import Setting, gravity_note
 from .verdict import log_verdict, verdict
 from .writer import open_recording
@@ -122,6 +123,13 @@ def record_solve(path, outcome) -> Path:
             "iteration", result.force_unit, statics is not None, setting.frame, setting.names,
             forces.scale_text(scale, result.force_unit), found.title(),
         )
+    part = getattr(outcome, "part", None)
+    factor = None
+    if part is not None and result is not None:
+        factor = part_log.exaggeration(part, result.forces_N, np.radians(scenario.angles_deg),
+                                       scenario.part.radius_m)
+        if factor is not None:
+            title += f"; wall distortion drawn x{factor:.0f}"
     app = blueprint.application_id(scenario.name, kind)
     with open_recording(path, name=f"{title}: {found.headline}", blueprint=layout,
                         application_id=app) as rec, Stages(f"recording {Path(path).name}",
@@ -148,6 +156,11 @@ def record_solve(path, outcome) -> Path:
             return Path(path)
         stage("the forces and the iterations")
         _log_result(rec, setting, result, statics, scale)
+        if part is not None:  # the felt patch and the wall (issue 23)
+            if part.patch is not None:
+                part_log.log_patches(rec, scenario, setting.names, part)
+            if factor is not None:
+                part_log.log_deformed_wall(rec, scenario, part, result.forces_N, factor)
         stage("the log")
         textlog.log_solve(rec, result, statics, extra=[note] if note else [])
         textlog.log_info(rec, scenario, [
