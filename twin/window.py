@@ -2,7 +2,8 @@ r"""The pressure window per clamp: the least pressure that holds, the greatest t
 wall and the arm allow (``twin window``).
 
 Over the load cases of the scenario (its own load; with a ``[hold]`` table, the cases of
-:func:`twin.setpoints.cases.hold_cases` too), per clamp i:
+:func:`twin.setpoints.cases.hold_cases` too, at the friction coefficient ``[hold]`` designs
+for), per clamp i:
 
 - **low**: clamp i's cylinder pressure (full arm statics) at the ``min-pressure`` answer with
   the part's bounds: the forces that hold the load with the least peak pressure (a common
@@ -40,6 +41,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .bounded.bounds import PartBounds
+from .progress import bar
 from .bounded.case import solve_case
 from .bounded.socp import ConeRows, cone_program
 from .bounded.solve import BoundExceeded, bound_rows, merge_rows
@@ -129,17 +131,22 @@ class PressureWindow:
         return out
 
 
-def load_cases(scenario: Scenario, arms) -> list[tuple[str, np.ndarray, np.ndarray]]:
-    """(name, w (6,) [N, N m], gravity on the arms (3,) [m/s^2]) of every load case: the
-    scenario's load, and its ``[hold]`` cases when it has that table."""
-    cases = [("load", scenario.wrench_N, np.asarray(arms.default_gravity_mps2, float))]
+def load_cases(scenario: Scenario, arms) -> list[tuple[str, np.ndarray, np.ndarray, float]]:
+    """(name, w (6,) [N, N m], gravity on the arms (3,) [m/s^2], mu) of every load case: the
+    scenario's load at its mu, and its ``[hold]`` cases when it has that table, at the friction
+    coefficient they are designed for over ``[hold]``'s friction safety (a cone use of at most
+    1 / friction_safety)."""
+    cases = [("load", scenario.wrench_N, np.asarray(arms.default_gravity_mps2, float),
+              float(scenario.fixture.mu))]
     if scenario.hold:
         from .setpoints.cases import hold_cases
         from .setpoints.options import hold_spec
 
         spec = hold_spec(scenario, arms)
         held = hold_cases(scenario, spec, arm_gravity_mps2=arms.default_gravity_mps2)
-        cases += [(n, w, g) for n, w, g in zip(held.names, held.wrench_N, held.gravity_mps2)]
+        # the cone use at most 1 / friction_safety: the cones of mu / friction_safety
+        mu = float(held.mu) / float(spec.friction_safety)
+        cases += [(n, w, g, mu) for n, w, g in zip(held.names, held.wrench_N, held.gravity_mps2)]
     return cases
 
 
@@ -225,10 +232,18 @@ def pressure_window(scenario: Scenario, arms=None) -> PressureWindow:
     influence = None
     caps = causes = None
     case_names = []
-    for case, w, g in load_cases(scenario, arms):
+    at_mu: dict[float, Scenario] = {float(scenario.fixture.mu): scenario}
+    cases = load_cases(scenario, arms)
+    progress = bar(total=len(cases), desc="twin window", unit="case") if len(cases) > 1 else None
+    for case, w, g, mu in cases:
         case_names.append(case)
-        problem, result, report = solve_case(scenario, wrench_N=w, kind="min-pressure",
+        if mu not in at_mu:
+            at_mu[mu] = scenario.updated({"fixture.mu": mu})
+        problem, result, report = solve_case(at_mu[mu], wrench_N=w, kind="min-pressure",
                                              model=arms, gravity=g, influence=influence)
+        influence = report.bounds.influence
+        if progress is not None:
+            progress.update(1)
         bounds = report.bounds
         if caps is None:
             caps, causes = _felt_caps(scenario, bounds)
@@ -242,6 +257,8 @@ def pressure_window(scenario: Scenario, arms=None) -> PressureWindow:
             value, why = _high(scenario, problem, bounds, arms, g, result.x, i, caps, causes)
             if value < high[i].pressure_Pa:
                 high[i] = WindowEnd(value, why, case)
+    if progress is not None:
+        progress.close()
     groups: dict[str, tuple[tuple[int, ...], WindowEnd, WindowEnd]] = {}
     if any(c.group for c in scenario.fixture.clamps):
         from .setpoints.groups import clamp_groups

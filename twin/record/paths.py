@@ -19,6 +19,9 @@
     fixture/<clamp>/iterate_force    the iterate over the ``iteration`` timeline
     fixture/<clamp>/label            "clamp_3 62.6 kN"
     fixture/<clamp>/arm/<body>       the arm's bodies (lever_bar, cylinder_body, ..., felt)
+    fixture/<clamp>/patch            the felt's pressure on the skin (twin.record.part)
+    fixture/part_deformed/<k>        the wall's section k, distortion exaggerated (its label)
+    charts/window/<low|high>/<clamp> twin window's ends per clamp [bar]
     charts/pressure/<series>         bar chart: pressure per clamp [bar], supply level
     charts/normal_force/<series>     bar chart: normal force per clamp [force unit]
     signals/objective                phi per iteration (or per load case)
