@@ -228,3 +228,18 @@ def part_bounds(scenario: Scenario, problem: ForceProblem, influence=None) -> Pa
     return PartBounds(problem.names, problem.size, problem.scale, normal_max, cause,
                       part.allowable_contact_pressure_Pa, D, part.max_radial_deflection_m, S,
                       max_stress, F, inf)
+
+
+def refuse_bounds(scenario: Scenario, what: str) -> None:
+    """Raise a ScenarioError naming the first bound of ``scenario``'s part, for the parts of
+    twin that do not take the bounds yet (``what`` names them): a bound is never ignored
+    silently."""
+    from ..errors import ScenarioError
+
+    part = scenario.part
+    for family in FAMILIES:
+        name = FIELDS[family]
+        if getattr(part, name.split(".", 1)[1]) is not None:
+            raise ScenarioError(name, f"{what} does not take the part's bounds yet (only the "
+                                "objectives paper, paper-limited and min-pressure and twin "
+                                "window do); remove the bound or use one of those")

@@ -54,8 +54,10 @@ def setpoints(scenario, schedule: bool = False, progress: bool = False):
 
 def run_solve(args: argparse.Namespace, scenario) -> int:
     """``twin solve S --objective hold [--schedule] [--json] [--rrd]``: exit 0 held, 3 not."""
+    from ..bounded.bounds import refuse_bounds
     from ..io import write_json
 
+    refuse_bounds(scenario, "objective hold (the pressure setpoints)")
     result = setpoints(scenario, schedule=args.schedule)
     for line in result.lines():
         print(line)

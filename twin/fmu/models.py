@@ -40,6 +40,9 @@ def _times(experiment: dict, count: int = 0) -> np.ndarray:
 
 def optimizer_model(scenario: Scenario, check: bool = True) -> NativeModel:
     """The native optimizer FMU of ``scenario`` (``check``: with the build-time cross-check)."""
+    from ..bounded.bounds import refuse_bounds
+
+    refuse_bounds(scenario, "the optimizer FMU")
     variables = optimizer_variables(scenario)
 
     def cross_check(fmu):
