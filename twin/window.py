@@ -41,10 +41,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .bounded.bounds import PartBounds
-from .progress import bar
 from .bounded.case import solve_case
 from .bounded.socp import ConeRows, cone_program
 from .bounded.solve import BoundExceeded, bound_rows, merge_rows
+from .progress import bar
 from .scenario import Scenario
 
 BAR = 1e5
