@@ -5,10 +5,10 @@
 Patch (8 pads, the paper-15t optimum's normal forces): a full patch evaluation
 (:func:`twin.contact.patch.felt_patch`, untilted and with adapt/tilt angles), building a
 :class:`twin.contact.table.PatchTable` once, and the look-up of e(f_n) a solver round needs;
-baseline: the optimizer's point-contact solve of the same scenario (``twin.solve``). A
-patch-model solve of the paper example (next round) is a few pose-style rounds, each a conic
-solve plus one look-up: the aim is <= 5 ms, estimated here as 3 x (solve + look-up); the table
-is built once per pad type and scenario (it does not depend on the load).
+baseline: the optimizer's point-contact solve of the same scenario (``twin.solve``). The
+patch-model solve itself (its rounds until e settles) is benchmarks/patch_speed.py's; here it is
+estimated as 3 x (solve + look-up); the table is built once per pad type and scenario (it does
+not depend on the load).
 
 Wall (8 clamps, the 15 t part with a 15 mm aluminium wall): the series influence matrix
 computed once (cache cleared), then looked up in the memory cache and from the disk cache;

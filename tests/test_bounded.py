@@ -320,3 +320,14 @@ def test_solve_json_has_the_patch_the_deflection_and_the_part(tmp_path):
     assert part["max_radial_deflection_m"] == pytest.approx(np.abs(w).max(), rel=1e-9)
     assert part["max_radial_deflection_m"] <= s.part.max_radial_deflection_m * (1 + 1e-6)
     assert problem.count == len(data["clamps"])
+
+
+def test_parts_of_twin_without_the_bounds_refuse_them_by_name(tmp_path, capsys):
+    from twin.cli import main
+
+    assert main(["solve", str(WALL_2T), "--objective", "hold"]) == 2
+    err = capsys.readouterr().err
+    assert "part.allowable_contact_pressure_Pa" in err and "does not take the part's bounds" in err
+    assert main(["fmu", "build", str(WALL_2T), "-o", str(tmp_path / "x.fmu")]) == 2
+    assert "the optimizer FMU does not take the part's bounds" in capsys.readouterr().err
+    assert not (tmp_path / "x.fmu").exists()
