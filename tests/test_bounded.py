@@ -331,3 +331,30 @@ def test_parts_of_twin_without_the_bounds_refuse_them_by_name(tmp_path, capsys):
     assert main(["fmu", "build", str(WALL_2T), "-o", str(tmp_path / "x.fmu")]) == 2
     assert "the optimizer FMU does not take the part's bounds" in capsys.readouterr().err
     assert not (tmp_path / "x.fmu").exists()
+
+
+def test_a_tighter_bound_never_lowers_phi_and_is_always_met(thin):
+    free = run(thin, arms=False)
+    needed = None
+    last = free.result.objective
+    for share in (0.95, 0.85, 0.75, 0.7):
+        delta = share * free.part.max_radial_deflection_m
+        o = run(thin.updated({"part.max_radial_deflection_m": delta}), arms=False)
+        if not o.feasible:
+            needed = o.infeasible.needed
+            assert needed > delta
+            break
+        assert o.part.max_radial_deflection_m <= delta * (1 + 1e-6)
+        assert o.result.objective >= last * (1 - 1e-9)
+        last = o.result.objective
+    # the least deflection that holds is below the unbounded optimum's
+    assert needed is None or needed < free.part.max_radial_deflection_m
+
+
+@pytest.mark.parametrize("method", ["safe-flow"])
+def test_the_bounds_hold_with_another_method(thin, method):
+    free = run(thin, arms=False)
+    delta = 0.8 * free.part.max_radial_deflection_m
+    o = run(thin.updated({"part.max_radial_deflection_m": delta}), arms=False, method=method)
+    assert o.result.method == "clarabel"
+    assert o.part.max_radial_deflection_m == pytest.approx(delta, rel=1e-6)
