@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 from pydantic import (
@@ -39,6 +39,11 @@ from .validation import (
     reason,
     show,
 )
+
+if TYPE_CHECKING:  # the wall and the pad load when a scenario asks for them
+    from .contact.felt import Felt
+    from .contact.patch import Pad
+    from .wall import Layout, Wall
 
 MU_MAX = 3.0
 """Largest friction coefficient accepted: felt or rubber on steel is 0.2 to 1.5."""
@@ -390,7 +395,7 @@ class Scenario(_Table):
         """True when the part is a thin wall (``part.wall_thickness_m`` given)."""
         return self.part.wall_thickness_m is not None
 
-    def wall(self):
+    def wall(self) -> Wall | None:
         """The part's :class:`~twin.wall.Wall`, or None for a rigid part."""
         part = self.part
         if part.wall_thickness_m is None or part.length_m is None:
@@ -403,21 +408,21 @@ class Scenario(_Table):
                     frames=tuple(Frame(f.axial_m, f.area_m2, f.inertia_m4)
                                  for f in part.frames))
 
-    def layout(self):
+    def layout(self) -> Layout:
         """The clamps' :class:`~twin.wall.Layout` (angles and axial positions)."""
         from .wall import Layout
 
         return Layout(tuple(np.radians(self.angles_deg)),
                       tuple(c.axial_m for c in self.fixture.clamps))
 
-    def pad(self):
+    def pad(self) -> Pad:
         """The pad plate, :class:`~twin.contact.patch.Pad`."""
         from .contact.patch import Pad
 
         f = self.fixture
         return Pad(f.pad_length_m, f.pad_width_m, f.pad_radius_m)
 
-    def felt(self):
+    def felt(self) -> Felt:
         """The felt layer, :class:`~twin.contact.felt.Felt` (linear)."""
         from .contact.felt import Felt
 

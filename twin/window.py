@@ -37,6 +37,7 @@ Pressures in Pa (gauge), the reports beside them in bar.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -89,8 +90,8 @@ class PressureWindow:
         out += [g for g, (_, lo, hi) in self.groups.items() if lo.pressure_Pa > hi.pressure_Pa]
         return out
 
-    def json(self) -> dict:
-        def end(e: WindowEnd) -> dict:
+    def json(self) -> dict[str, Any]:
+        def end(e: WindowEnd) -> dict[str, Any]:
             return {"Pa": e.pressure_Pa, "bar": e.pressure_Pa / BAR, "cause": e.cause,
                     "case": e.case}
 
@@ -131,7 +132,8 @@ class PressureWindow:
         return out
 
 
-def load_cases(scenario: Scenario, arms) -> list[tuple[str, np.ndarray, np.ndarray, float]]:
+def load_cases(scenario: Scenario, arms: Any
+               ) -> list[tuple[str, np.ndarray, np.ndarray, float]]:
     """(name, w (6,) [N, N m], gravity on the arms (3,) [m/s^2], mu) of every load case: the
     scenario's load at its mu, and its ``[hold]`` cases when it has that table, at the friction
     coefficient they are designed for over ``[hold]``'s friction safety (a cone use of at most
@@ -156,9 +158,9 @@ def _felt_caps(scenario: Scenario, bounds: PartBounds) -> tuple[np.ndarray, tupl
     from .contact.patch import max_normal_force_N
 
     felt = scenario.felt()
-    felt_cap = np.asarray(max_normal_force_N(felt.pressure(felt.allowed_compression_m),
-                                             scenario.contact_radii_m, scenario.pad(), felt),
-                          float) / bounds.scale
+    allowed = felt.pressure(np.asarray(felt.allowed_compression_m))
+    felt_cap: np.ndarray = np.asarray(max_normal_force_N(
+        allowed, scenario.contact_radii_m, scenario.pad(), felt), dtype=float) / bounds.scale
     if bounds.normal_max is None:
         return felt_cap, tuple("felt compression" for _ in felt_cap)
     cap = np.minimum(felt_cap, bounds.normal_max)
@@ -167,7 +169,8 @@ def _felt_caps(scenario: Scenario, bounds: PartBounds) -> tuple[np.ndarray, tupl
     return cap, cause
 
 
-def _high(scenario: Scenario, problem, bounds: PartBounds, arms, gravity, x_start, i: int,
+def _high(scenario: Scenario, problem: Any, bounds: PartBounds, arms: Any, gravity: Any,
+          x_start: Any, i: int,
           caps: np.ndarray, cap_causes: tuple[str, ...]) -> tuple[float, str]:
     """The largest pressure of clamp i that holds the case within every bound and rating."""
     from .arm.capacity import capacity_rows, contact_coefficients, cylinder_map
@@ -178,7 +181,7 @@ def _high(scenario: Scenario, problem, bounds: PartBounds, arms, gravity, x_star
     limits = replace(bounds, normal_max=caps, normal_cause=cap_causes)
     rows = bound_rows(limits)
 
-    def step(cmap):
+    def step(cmap: Any) -> Any:
         rated = replace(cmap, clamp_capacity_N=np.asarray(arrays.rated_clamp_N, float),
                         return_capacity_N=np.asarray(arrays.rated_return_N, float))
         fixed = ConeRows.empty(N * size).add_rows(capacity_rows(problem, rated), size, N)
@@ -215,7 +218,7 @@ def _high(scenario: Scenario, problem, bounds: PartBounds, arms, gravity, x_star
     return pressure, causes[0][1] if causes else "friction cones"
 
 
-def pressure_window(scenario: Scenario, arms=None) -> PressureWindow:
+def pressure_window(scenario: Scenario, arms: Any = None) -> PressureWindow:
     """The pressure window of every clamp over the scenario's load cases (see the module doc).
 
     Raises:
@@ -245,7 +248,7 @@ def pressure_window(scenario: Scenario, arms=None) -> PressureWindow:
         if progress is not None:
             progress.update(1)
         bounds = report.bounds
-        if caps is None:
+        if caps is None or causes is None:
             caps, causes = _felt_caps(scenario, bounds)
         statics = arms.statics(result.forces_N, gravity_mps2=g)
         pressures = np.asarray(statics.pressure_Pa, float)

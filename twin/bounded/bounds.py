@@ -114,14 +114,16 @@ class PartBounds:
         """Radial deflection (less the rigid translation) at every pad, (N,) [m], outward +."""
         if self.deflection_rows is None:
             return None
-        return self.deflection_rows @ np.asarray(x, float).ravel()
+        w: np.ndarray = self.deflection_rows @ np.asarray(x, float).ravel()
+        return w
 
     def von_mises_Pa(self, x: np.ndarray) -> np.ndarray | None:
         """von Mises stress at both skins of every pad, (N, 2) [Pa]."""
         if self.stress_rows is None or self.von_mises_factor is None:
             return None
         sigma = self.stress_rows @ np.asarray(x, float).ravel()  # (N, 2, 3)
-        return np.linalg.norm(sigma @ self.von_mises_factor.T, axis=-1)
+        vm: np.ndarray = np.linalg.norm(sigma @ self.von_mises_factor.T, axis=-1)
+        return vm
 
     def ratios(self, x: np.ndarray) -> dict[str, np.ndarray]:
         """Each active family's use of its bound per clamp, (N,) [-]: 1 on the bound."""
@@ -175,10 +177,11 @@ def _x_rows(problem: ForceProblem, rows_object: np.ndarray) -> np.ndarray:
         directions[:, 1] = f.tangents_1
         directions[:, 2] = f.tangents_2
     out = np.einsum("...jl,jcl->...jc", rows_object, directions) * problem.scale
-    return out.reshape(out.shape[:-2] + (-1,))
+    rows: np.ndarray = out.reshape(out.shape[:-2] + (-1,))
+    return rows
 
 
-def wall_influence_of(scenario: Scenario, cache: bool = True):
+def wall_influence_of(scenario: Scenario, cache: bool = True) -> Any:
     """The scenario's wall influence matrices (memory and disk cache), or None (rigid part)."""
     wall = scenario.wall()
     if wall is None:
@@ -193,7 +196,8 @@ def wall_influence_of(scenario: Scenario, cache: bool = True):
     return wall_influence(scenario.layout(), wall, footprint)
 
 
-def part_bounds(scenario: Scenario, problem: ForceProblem, influence=None) -> PartBounds:
+def part_bounds(scenario: Scenario, problem: ForceProblem, influence: Any = None
+                ) -> PartBounds:
     """The bounds of ``scenario`` on ``problem``'s contact components (see the module doc).
 
     Args:
@@ -202,7 +206,8 @@ def part_bounds(scenario: Scenario, problem: ForceProblem, influence=None) -> Pa
         influence: The wall's :class:`~twin.wall.WallInfluence` if already computed.
     """
     part = scenario.part
-    normal_max, cause = None, ()
+    normal_max: np.ndarray | None = None
+    cause: tuple[str, ...] = ()
     if part.allowable_contact_pressure_Pa is not None:
         from ..contact.patch import max_normal_force_N
 
@@ -210,7 +215,8 @@ def part_bounds(scenario: Scenario, problem: ForceProblem, influence=None) -> Pa
         radii = scenario.contact_radii_m
         limit = max_normal_force_N(part.allowable_contact_pressure_Pa, radii, pad, felt)
         # which of the two caps it is: the felt's allowed compression or the pressure
-        felt_cap = felt.pressure(felt.allowed_compression_m) <= part.allowable_contact_pressure_Pa
+        felt_cap = bool(felt.pressure(np.asarray(felt.allowed_compression_m))
+                        <= part.allowable_contact_pressure_Pa)
         cause = tuple("felt compression" if felt_cap else "contact pressure" for _ in radii)
         normal_max = np.asarray(limit, float) / problem.scale
     D = S = F = inf = None

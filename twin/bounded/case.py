@@ -83,7 +83,7 @@ class PartReport:
             return None
         return ", ".join(self.bounds.describe(f, i) for f, i in binding)
 
-    def json_fields(self):
+    def json_fields(self) -> tuple[dict[str, Any], list[dict[str, Any]]]:
         top = {"part": {"max_radial_deflection_m": self.max_radial_deflection_m,
                         "max_stress_Pa": self.max_stress_Pa,
                         "binding_bound": self.binding_bound,
@@ -92,7 +92,7 @@ class PartReport:
                             "max_stress_Pa": self.bounds.max_stress_Pa,
                             "allowable_contact_pressure_Pa": self.bounds.contact_pressure_Pa},
                         "patch_rounds": self.patch_rounds}}
-        clamps: list[dict] = [{} for _ in self.names]
+        clamps: list[dict[str, Any]] = [{} for _ in self.names]
         w = self.deflection_m
         if w is not None:
             for c, value in zip(clamps, w.tolist()):
@@ -110,7 +110,7 @@ class PartReport:
 
     def text_lines(self) -> list[str]:
         lines = []
-        if self.max_radial_deflection_m is not None:
+        if self.max_radial_deflection_m is not None and self.max_stress_Pa is not None:
             bound = self.bounds.max_deflection_m
             lines.append(f"wall: largest radial deflection at a pad "
                          f"{1e3 * self.max_radial_deflection_m:.4f} mm"
@@ -135,8 +135,9 @@ class PartReport:
         return lines
 
 
-def _inner(problem: ForceProblem, bounds: PartBounds, kind: str, model, gravity, method: str,
-           init: Any, tol, max_iter, callback) -> ForceResult:
+def _inner(problem: ForceProblem, bounds: PartBounds, kind: str, model: Any, gravity: Any,
+           method: str, init: Any, tol: float | None, max_iter: int | None, callback: Any
+           ) -> ForceResult:
     if kind == "paper":
         if not bounds.any:
             return solve(problem, method=method, init=init, tol=tol, max_iter=max_iter,
@@ -157,11 +158,11 @@ def _inner(problem: ForceProblem, bounds: PartBounds, kind: str, model, gravity,
     return solve_hardware(problem, kind, model, gravity, init, bounds)
 
 
-_TABLES: dict[tuple, Any] = {}
+_TABLES: dict[tuple[Any, ...], Any] = {}
 """PatchTables by (local radii, pad, felt): built once per pad type and process."""
 
 
-def patch_table(scenario: Scenario):
+def patch_table(scenario: Scenario) -> Any:
     """The scenario's pads on a grid of normal forces (:class:`twin.contact.table.PatchTable`),
     untilted (the wrist adapts the pad to the part's tangent plane). Pads of one local radius
     share one row (built once, kept in memory per radii, pad and felt)."""
@@ -194,10 +195,10 @@ def with_torsion(problem: ForceProblem, torsion_length_m: np.ndarray) -> ForcePr
     return new
 
 
-def solve_case(scenario: Scenario, *, wrench_N=None, kind: str = "paper", model=None,
-               gravity=None, method: str = "newton", init: Any = None, tol=None,
-               max_iter=None, callback=None, influence=None
-               ) -> tuple[ForceProblem, ForceResult, PartReport]:
+def solve_case(scenario: Scenario, *, wrench_N: Any = None, kind: str = "paper",
+               model: Any = None, gravity: Any = None, method: str = "newton", init: Any = None,
+               tol: float | None = None, max_iter: int | None = None, callback: Any = None,
+               influence: Any = None) -> tuple[ForceProblem, ForceResult, PartReport]:
     """Solve one load case with the patch model's rounds and the part's bounds.
 
     Returns:
@@ -243,11 +244,11 @@ class _LazyPatch:
     """The felt patch at the answer's normal forces, solved when first read (a report's, not
     the solve's cost: 1.5 ms for 8 pads)."""
 
-    def __init__(self, normal_N, radii_m, pad, felt):
+    def __init__(self, normal_N: Any, radii_m: Any, pad: Any, felt: Any) -> None:
         self._args = (normal_N, radii_m, pad, felt)
-        self._result = None
+        self._result: Any = None
 
-    def __getattr__(self, name: str):
+    def __getattr__(self, name: str) -> Any:
         if name.startswith("_"):
             raise AttributeError(name)
         if self._result is None:

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -59,14 +60,14 @@ class ConeRows:
     def empty(cls, n: int) -> ConeRows:
         return cls(np.zeros((0, n)), np.zeros(0), np.zeros(0))
 
-    def add(self, A, b, e=None) -> ConeRows:
+    def add(self, A: Any, b: Any, e: Any = None) -> ConeRows:
         A = np.atleast_2d(np.asarray(A, float))
         b = np.broadcast_to(np.asarray(b, float), (len(A),))
         e = np.zeros(len(A)) if e is None else np.broadcast_to(np.asarray(e, float), (len(A),))
         return ConeRows(np.vstack([self.A, A]), np.concatenate([self.b, b]),
                         np.concatenate([self.e, e]), list(self.socs), self.socs_t)
 
-    def add_rows(self, rows, size: int, count: int) -> ConeRows:
+    def add_rows(self, rows: Any, size: int, count: int) -> ConeRows:
         """Append :class:`twin.arm.capacity.Rows` (c_r . x_i(r) <= d_r + e_r t)."""
         A = np.zeros((rows.count, count * size))
         for r in range(rows.count):
@@ -74,7 +75,7 @@ class ConeRows:
             A[r, i * size:(i + 1) * size] = rows.c[r]
         return self.add(A, rows.d, rows.e)
 
-    def add_cones(self, cones, scaled_by_t: bool = False) -> ConeRows:
+    def add_cones(self, cones: Any, scaled_by_t: bool = False) -> ConeRows:
         return ConeRows(self.A, self.b, self.e,
                         list(self.socs) + [np.asarray(c, float) for c in cones],
                         self.socs_t or scaled_by_t)
@@ -114,7 +115,7 @@ class ConeAnswer:
 
 
 def cone_program(problem: ForceProblem, rows: ConeRows | None = None, *,
-                 minimise: str = "phi", t: float | None = None,
+                 minimise: str | np.ndarray = "phi", t: float | None = None,
                  tolerance: float = TOLERANCE) -> ConeAnswer:
     """Solve Eq. 14 (``minimise="phi"``, rows' t fixed at ``t``) or min t
     (``minimise="t"``) subject to G x = w, the friction cones and ``rows``.
@@ -148,9 +149,9 @@ def cone_program(problem: ForceProblem, rows: ConeRows | None = None, *,
         n_vars = nx + 1
     A_rows: list[np.ndarray] = []
     b: list[float] = []
-    cones: list = []
+    cones: list[Any] = []
 
-    def row(entries, rhs=0.0):
+    def row(entries: list[tuple[int, float]], rhs: float = 0.0) -> None:
         r = np.zeros(n_vars)
         for col, val in entries:
             r[col] += val
@@ -161,7 +162,7 @@ def cone_program(problem: ForceProblem, rows: ConeRows | None = None, *,
         A_rows.append(np.concatenate([w_row, np.zeros(n_vars - nx)]))
         b.append(float(rhs))
     zeros = 6
-    if linear is not None:  # t pinned at the value given (0: rows read A x <= b)
+    if linear is not None and t_col is not None:  # t pinned (0: rows read A x <= b)
         row([(t_col, 1.0)], 0.0 if t is None else float(t))
         zeros += 1
     cones.append(clarabel.ZeroConeT(zeros))
@@ -196,15 +197,16 @@ def cone_program(problem: ForceProblem, rows: ConeRows | None = None, *,
         n = i * size
         tangential = [i * size + j for j in range(1, size)]
         if phi_vars:
+            reciprocals: list[tuple[int, list[tuple[int, float]]]]
             if size > 1:
                 row([(rho + i, -1.0)])  # (rho, t_i) in SOC
                 for col in tangential:
                     row([(col, -1.0)])
                 cones.append(clarabel.SecondOrderConeT(size))
-                reciprocals = ((sa + i, [(n, mu)]), (su + i, [(n, mu), (rho + i, -1.0)]),
-                               (sv + i, [(n, mu), (rho + i, 1.0)]))
+                reciprocals = [(sa + i, [(n, mu)]), (su + i, [(n, mu), (rho + i, -1.0)]),
+                               (sv + i, [(n, mu), (rho + i, 1.0)])]
             else:
-                reciprocals = ((sa + i, [(n, mu)]),)
+                reciprocals = [(sa + i, [(n, mu)])]
             for s_col, y in reciprocals:
                 row([(s_col, -1.0)] + [(c, -v) for c, v in y])  # s + y
                 row([(s_col, -1.0)] + [(c, v) for c, v in y])  # s - y

@@ -49,8 +49,8 @@ class BoundExceeded(InfeasibleLoad):
         report: The part the JSON report adds (``json_fields()``, ``text_lines()``).
     """
 
-    def __init__(self, message: str, *, wrench_N, mu: float, family: str, clamp: str,
-                 ratio: float, needed: float, limit: float, unit: str):
+    def __init__(self, message: str, *, wrench_N: Any, mu: float, family: str, clamp: str,
+                 ratio: float, needed: float, limit: float, unit: str) -> None:
         super().__init__(message, wrench_N=wrench_N, unbalanced_wrench_N=[0.0] * 6,
                          min_mu=float("nan"), mu=mu)
         self.family, self.clamp, self.ratio = family, clamp, float(ratio)
@@ -64,13 +64,13 @@ class _ExceededReport:
     def __init__(self, error: BoundExceeded):
         self.error = error
 
-    def json_fields(self):
+    def json_fields(self) -> tuple[dict[str, Any], None]:
         e = self.error
         return {"part": {"binding_bound": f"{e.family} at {e.clamp}", "bound_field": e.field,
                          "needed_over_bound": e.ratio, "needed": e.needed, "bound": e.limit,
                          "unit": e.unit, "relief": e.relief}}, None
 
-    def text_lines(self):
+    def text_lines(self) -> list[str]:
         return []
 
 
@@ -126,17 +126,19 @@ def diagnose(problem: ForceProblem, bounds: PartBounds, fixed: ConeRows | None =
     t_star = float(least.t)
     unit, factor, shown = UNITS[family]
     if family == "contact":
-        assert bounds.normal_max is not None
+        assert bounds.normal_max is not None and bounds.contact_pressure_Pa is not None
         limit = float(bounds.normal_max[clamp]) * bounds.scale
         what_bound = (f"the {limit * factor:.3f} {shown} normal force at which its "
                       f"{bounds.normal_cause[clamp]} reaches its bound "
                       f"({FIELDS[family]} = {bounds.contact_pressure_Pa / 1e6:.4g} MPa)")
         quantity = "normal force"
     elif family == "deflection":
+        assert bounds.max_deflection_m is not None
         limit = float(bounds.max_deflection_m)
         what_bound = f"{FIELDS[family]} = {limit * factor:.4g} {shown}"
         quantity = "radial deflection"
     else:
+        assert bounds.max_stress_Pa is not None
         limit = float(bounds.max_stress_Pa)
         what_bound = (f"{FIELDS[family]} / part.stress_safety_factor = "
                       f"{limit * factor:.4g} {shown}")
@@ -163,7 +165,7 @@ def _raise_for(problem: ForceProblem, bounds: PartBounds, answer: ConeAnswer,
 
 
 def result_of(problem: ForceProblem, answer: ConeAnswer, start: np.ndarray, *, kind: str,
-              message: str, wall_time_s: float, capacity=None) -> ForceResult:
+              message: str, wall_time_s: float, capacity: Any = None) -> ForceResult:
     """A ForceResult of a cone-program answer (method ``"clarabel"``)."""
     assert answer.x is not None
     x = answer.x
@@ -183,7 +185,7 @@ def result_of(problem: ForceProblem, answer: ConeAnswer, start: np.ndarray, *, k
 
 def solve_paper(problem: ForceProblem, bounds: PartBounds, *, method: str = "newton",
                 init: Any = None, tol: float | None = None, max_iter: int | None = None,
-                callback=None) -> ForceResult:
+                callback: Any = None) -> ForceResult:
     """Eq. 14 with the bounds: Newton's optimum when it meets them, else the cone program's.
 
     Raises:
@@ -197,8 +199,6 @@ def solve_paper(problem: ForceProblem, bounds: PartBounds, *, method: str = "new
         return result
     answer = cone_program(problem, bound_rows(bounds))
     _raise_for(problem, bounds, answer, None, "paper")
-    worst = bounds.worst(answer.x)
-    assert worst is not None
     return result_of(problem, answer, result.x, kind="paper", wall_time_s=time.perf_counter()
                      - t0, message=f"Eq. 14 with the part's bounds (Clarabel, {answer.iterations}"
                      f" iterations): the unbounded optimum broke {_broken(bounds, result.x)}")
@@ -211,7 +211,7 @@ def _broken(bounds: PartBounds, x: np.ndarray) -> str:
     return f"the {family} bound at {bounds.names[clamp]} by {100 * (ratio - 1):.3g} %"
 
 
-def solve_hardware(problem: ForceProblem, kind: str, arms, gravity_mps2: Any, init: Any,
+def solve_hardware(problem: ForceProblem, kind: str, arms: Any, gravity_mps2: Any, init: Any,
                    bounds: PartBounds) -> ForceResult:
     """``paper-limited`` or ``min-pressure`` with the bounds (see the module doc).
 
@@ -233,7 +233,7 @@ def solve_hardware(problem: ForceProblem, kind: str, arms, gravity_mps2: Any, in
     limits = bound_rows(bounds)
     N, size = problem.count, problem.size
 
-    def step(cmap) -> ConeAnswer:
+    def step(cmap: Any) -> Any:  # a ConeAnswer (x is set: the program solved)
         with_pressure = limits.add_rows(pressure_rows(problem, cmap), size, N)
         least = cone_program(problem, with_pressure, minimise="t")
         _raise_for(problem, bounds, least, None, kind)

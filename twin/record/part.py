@@ -15,6 +15,8 @@ The patch is drawn 4 mm inside the skin (the arm's felt body covers the outside)
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import rerun as rr
 
@@ -32,8 +34,8 @@ EXAGGERATE_TO = 0.15
 """The largest drawn displacement, as a share of the radius."""
 
 
-def patch_grid(pad, felt, radius_m: float, approach_m: float, n_u: int = GRID[0],
-               n_s: int = GRID[1]):
+def patch_grid(pad: Any, felt: Any, radius_m: float, approach_m: float, n_u: int = GRID[0],
+               n_s: int = GRID[1]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(u, s) grid over the pad (n_u, n_s) [m] and the untilted felt's pressure there [Pa]:
     p(d - c s^2), c = (1/R - 1/R_p) / 2 (:mod:`twin.contact.patch`)."""
     u = np.linspace(-pad.length_m / 2, pad.length_m / 2, n_u)
@@ -52,7 +54,7 @@ def _grid_triangles(n_u: int, n_s: int) -> np.ndarray:
     return np.asarray(tris, dtype=np.uint32)
 
 
-def log_patches(rec: rr.RecordingStream, scenario, names, report) -> float:
+def log_patches(rec: rr.RecordingStream, scenario: Any, names: Any, report: Any) -> float:
     """The felt's pressure on every pad; returns the largest pressure drawn [Pa]."""
     patch = report.patch
     pad, felt = scenario.pad(), scenario.felt()
@@ -75,7 +77,7 @@ def log_patches(rec: rr.RecordingStream, scenario, names, report) -> float:
     return top
 
 
-def exaggeration(report, forces_N, angles_rad, radius_m: float) -> float | None:
+def exaggeration(report: Any, forces_N: Any, angles_rad: Any, radius_m: float) -> float | None:
     """The factor that draws the largest section distortion at EXAGGERATE_TO of the radius."""
     rings = _rings(report, forces_N, angles_rad)
     if rings is None:
@@ -84,7 +86,7 @@ def exaggeration(report, forces_N, angles_rad, radius_m: float) -> float | None:
     return EXAGGERATE_TO * radius_m / peak if peak > 0 else 1.0
 
 
-def _rings(report, forces_N, angles_rad):
+def _rings(report: Any, forces_N: Any, angles_rad: Any) -> np.ndarray | None:
     inf = report.bounds.influence
     if inf is None:
         return None
@@ -92,10 +94,12 @@ def _rings(report, forces_N, angles_rad):
 
     f = to_wall_basis(forces_N, angles_rad).ravel()
     d = inf.ring_distortion_m_per_N
-    return d.reshape(d.shape[:2] + (-1,)) @ f  # (S, T) [m]
+    rings: np.ndarray = d.reshape(d.shape[:2] + (-1,)) @ f  # (S, T) [m]
+    return rings
 
 
-def log_deformed_wall(rec: rr.RecordingStream, scenario, report, forces_N, factor: float) -> None:
+def log_deformed_wall(rec: rr.RecordingStream, scenario: Any, report: Any, forces_N: Any,
+                      factor: float) -> None:
     """Each clamp station's section displaced by factor x its distortion, coloured by it."""
     inf = report.bounds.influence
     rings = _rings(report, forces_N, np.radians(scenario.angles_deg))
@@ -125,7 +129,7 @@ def log_deformed_wall(rec: rr.RecordingStream, scenario, report, forces_N, facto
                 static=True, strict=True)
 
 
-def log_window(rec: rr.RecordingStream, names, window, static: bool = True) -> None:
+def log_window(rec: rr.RecordingStream, names: Any, window: Any, static: bool = True) -> None:
     """The window as two bars per clamp: the least pressure that holds (green) and the greatest
     allowed (blue), [bar]; an empty window's high bar red."""
     numbers, _ = clamp_numbers(list(names))
@@ -141,7 +145,7 @@ def log_window(rec: rr.RecordingStream, names, window, static: bool = True) -> N
                     static=static, strict=True)
 
 
-def record_window(path, scenario, window):
+def record_window(path: Any, scenario: Any, window: Any) -> Any:
     """The pressure window as a recording: two bars per clamp (low green, high blue; an empty
     window's high red) and the table as text. Returns the path written."""
     from pathlib import Path
