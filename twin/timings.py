@@ -18,7 +18,7 @@ import platform
 from dataclasses import dataclass
 from pathlib import Path
 
-FIGURES_FILE = Path(__file__).resolve().parents[2] / "benchmarks" / "figures.json"
+FIGURES_FILE = Path(__file__).resolve().parents[1] / "benchmarks" / "figures.json"
 """``benchmarks/figures.json`` of the source tree: benchmark -> list of runs."""
 KEEP = 5
 """Runs kept per benchmark and machine: the ranges are over these."""
