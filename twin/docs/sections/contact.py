@@ -136,3 +136,26 @@ def comparison(runs) -> str:
         f"{min(a for a, _ in sensors):.2f} to {max(b for _, b in sensors):.2f} times the "
         f"resultant spread over the pad.")
     return text + "\n"
+
+
+@section("patch-speed")
+def patch_speed(runs) -> str:
+    """The patch model's and the bounds' speed (benchmarks/patch_speed.py's saved runs)."""
+    t = runs.timings
+
+    def s(key: str, spec: str = ".2f", unit: str = "") -> str:
+        return t.span("patch_speed", key).text(spec, unit)
+
+    span = t.span("patch_speed", "patch solve [ms]")
+    rows = [
+        ["paper-15t, `contact_model = \"patch\"` (its rounds until e settles)",
+         f"{s('patch solve [ms]', '.2f', 'ms')} in {s('patch rounds', '.0f')} rounds",
+         f"{s('patch / point', '.1f')} x the point model's {s('point solve [ms]', '.2f', 'ms')}"],
+        ["the same, first call of the process (the PatchTable built)",
+         s("patch first call [ms]", ".0f", "ms"), ""],
+        ["experiment-2t on a 4 mm wall, `paper` with a binding deflection bound",
+         s("bounded paper [ms]", ".1f", "ms"), f"{s('bounded / unbounded', '.1f')} x unbounded"],
+        ["`twin window` experiment-2t (8 clamps, 1 case)", s("window [ms]", ".0f", "ms"), ""],
+    ]
+    return (md_table(["what", "median", "against"], rows, "|---|---:|---|")
+            + f"\n{span.runs} runs on {span.machine} (medians per run, the range over the runs).\n")
