@@ -1,6 +1,6 @@
 r"""The part's wall, its ring frames, the clamp layout and the pads' load footprints.
 
-Plain dataclasses (the scenario's ``[part]`` fields build them: :meth:`twin.scenario.Scenario.wall`):
+Plain dataclasses, built from the scenario's ``[part]`` by :meth:`twin.scenario.Scenario.wall`:
 
 - :class:`Wall`: a thin isotropic cylindrical wall, ``wall_thickness_m`` h, ``youngs_modulus_Pa``
   E, ``poisson_ratio`` nu, on the part's radius R and length; optional ring :class:`Frame`\ s.
