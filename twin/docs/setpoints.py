@@ -325,6 +325,30 @@ def measure(samples: int = 2000, seed: int = 0, curve_samples: int = 1000,
     }
 
 
+def saved_speeds(numbers: dict) -> dict:
+    """The page's speeds from the latest ``python benchmarks/setpoint_speed.py --save`` run on
+    this machine (benchmarks/figures.json), so that the page quotes the benchmark and not the
+    load of the run that wrote it; the rounds and counts stay the page's own. Unchanged when
+    no run was saved."""
+    from ..timings import Timings
+
+    runs = Timings().runs("setpoint_speed")
+    if not runs:
+        return numbers
+    run, f = runs[-1], runs[-1]["figures"]
+    speed = dict(numbers["speed"])
+    speed.update(static_s=f["static setpoint solve [ms]"] / 1e3,
+                 forward_s=f["forward solve [ms]"] / 1e3,
+                 roll_s=f["roll setpoint solve [ms]"] / 1e3,
+                 per_case_s=f["forward per case [ms]"] / 1e3,
+                 mc_s=speed["mc_samples"] / f["monte carlo [samples/s]"],
+                 per_sample_s=1.0 / f["hold per sample [samples/s]"],
+                 source=f"the latest `python benchmarks/setpoint_speed.py --save` on "
+                        f"{run['machine']} ({run['date']}, 1-minute load average "
+                        f"{run['load_average']:g})")
+    return {**numbers, "speed": speed}
+
+
 def render(numbers: dict) -> str:
     from ..templating import render as render_template
 
@@ -357,6 +381,7 @@ def main(argv=None) -> int:
         from ..io import write_json
 
         write_json(args.numbers, numbers)
+    numbers = saved_speeds(numbers)
     figure = draw_probability(numbers["curve"], numbers["curve_samples"],
                               Path(args.figures) / "setpoints_probability.png")
     from ..io import atomic_write_text
