@@ -108,6 +108,19 @@ def _closest_wrench(problem: ForceProblem, mu: float | None) -> np.ndarray:
     return problem.wrench_of(x)
 
 
+def up(value: float, digits: int = 6) -> str:
+    """``value`` rounded *up* to ``digits`` significant digits, as text: a least value printed
+    so that setting the printed value is on the side it names (``:.6g`` rounds to nearest)."""
+    import math
+
+    if not math.isfinite(value) or value <= 0:
+        return f"{value:.{digits}g}"
+    exponent = math.floor(math.log10(value)) - digits + 1
+    step = 10.0 ** exponent
+    rounded = math.ceil(value / step * (1 - 1e-12)) * step
+    return f"{rounded:.{digits}g}"
+
+
 def smallest_mu(problem: ForceProblem, rtol: float = _MU_RTOL) -> float:
     """Smallest mu at which the load is strictly feasible (bisection), ``inf`` if none <= 1000."""
     def feasible(mu: float) -> bool:
@@ -141,10 +154,13 @@ def infeasibility(problem: ForceProblem) -> InfeasibleLoad:
         ),
     ]
     if np.isfinite(min_mu):
-        parts.append(f"the smallest friction coefficient that would hold it is mu = {min_mu:.6g}")
+        parts.append(f"the smallest friction coefficient that would hold it is mu = "
+                     f"{up(min_mu)} (rounded up: that mu holds)")
     else:
         parts.append("no friction coefficient up to 1000 would hold it")
-    if force < 1e-6 * problem.load_norm_N() and moment < 1e-6 * problem.load_norm_N():
+    size = problem.load_norm_N(floor_N=0.0)  # the load's own size, however small
+    if (force <= 1e-6 * size and moment / problem.reference_length_m <= 1e-6 * size
+            and min_mu <= problem.mu * (1 + 10 * _MU_RTOL)):
         parts.append("(the load is held only on the cone boundary, with zero margin)")
     return InfeasibleLoad(
         "; ".join(parts),

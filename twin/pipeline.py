@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .errors import InfeasibleLoad, ScenarioError
+from .errors import InfeasibleLoad, ScenarioError, SolverError
 from .frames import roll_gravity
 from .problem import ForceProblem
 from .scenario import Scenario
@@ -32,6 +32,30 @@ if TYPE_CHECKING:  # the arms (Pinocchio) and the objectives load only when a ch
 
 Load = tuple[Any, Any]
 """One load case: (wrench w (6,) [N, N m], gravity (3,) [m/s^2] or None)."""
+
+
+@dataclass(frozen=True)
+class StepFailure:
+    """An auxiliary step (the capacity report, the disturbance margin) that did not give an
+    answer: the main answer (the force targets, the arms' statics) stands, and this says why
+    the step has none beside it.
+
+    Attributes:
+        step: ``"capacity"`` or ``"margin"``.
+        reason: What went wrong, in words (the solver's own message).
+    """
+
+    step: str
+    reason: str
+
+    def json_fields(self) -> tuple[dict[str, Any], None]:
+        """``{"<step>": null, "<step>_error": reason}`` for the JSON report."""
+        return {self.step: None, f"{self.step}_error": self.reason}, None
+
+    def text_lines(self) -> list[str]:
+        what = {"capacity": "no least supply pressure",
+                "margin": "no disturbance margin"}.get(self.step, f"no {self.step}")
+        return [f"{self.step}: {what} (the force targets above stand): {self.reason}"]
 
 
 @dataclass(frozen=True)
@@ -53,6 +77,9 @@ class Outcome:
         margin: The disturbance margin (:mod:`twin.objectives`), when asked for.
         objective_kind: The objective asked for (``"paper"``, ``"paper-limited"``,
             ``"min-pressure"``), also when the load could not be held.
+        failures: The auxiliary steps asked for that gave no answer
+            (:class:`StepFailure`: capacity, margin), each with its reason; the result and
+            the statics stand.
     """
 
     scenario: Scenario
@@ -65,6 +92,7 @@ class Outcome:
     capacity: CapacityReport | None = None
     margin: Margin | None = None
     objective_kind: str = "paper"
+    failures: tuple[StepFailure, ...] = ()
 
     @property
     def feasible(self) -> bool:
@@ -219,6 +247,15 @@ def _finish(scenario: Scenario, problem: ForceProblem, result: ForceResult,
         raise ScenarioError("arms", "capacity and margin need the arm model (arms=False given)")
     from . import objectives
 
-    report = objectives.capacity_report(outcome) if capacity else None
-    outcome = replace(outcome, capacity=report)
-    return replace(outcome, margin=objectives.disturbance_margin(outcome)) if margin else outcome
+    failures: list[StepFailure] = []
+    if capacity:
+        try:
+            outcome = replace(outcome, capacity=objectives.capacity_report(outcome))
+        except SolverError as exc:  # the main answer stands; say why this one has none
+            failures.append(StepFailure("capacity", str(exc)))
+    if margin:
+        try:
+            outcome = replace(outcome, margin=objectives.disturbance_margin(outcome))
+        except SolverError as exc:
+            failures.append(StepFailure("margin", str(exc)))
+    return replace(outcome, failures=tuple(failures)) if failures else outcome

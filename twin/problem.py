@@ -188,8 +188,12 @@ class ForceProblem:
         r[..., 3:] /= self.reference_length_m
         return np.linalg.norm(r, axis=-1)
 
-    def load_norm_N(self) -> float:
-        """||w|| weighted like :meth:`equilibrium_residual_N` [N] (at least 1 N)."""
+    def load_norm_N(self, floor_N: float = 1.0) -> float:
+        """||w|| weighted like :meth:`equilibrium_residual_N` [N], at least ``floor_N``.
+
+        The default floor of 1 N makes it a tolerance scale (a residual of 1e-9 of it means
+        something at zero load); verdicts about the load itself pass ``floor_N=0`` (a load of
+        1e-3 N is not "no load")."""
         w = self.wrench_N.copy()
         w[3:] /= self.reference_length_m
-        return max(float(np.linalg.norm(w)), 1.0)
+        return max(float(np.linalg.norm(w)), floor_N)

@@ -170,5 +170,5 @@ def outcome_lines(outcome) -> list[str]:
 
 def _extra_parts(outcome) -> list:
     parts = [getattr(outcome.infeasible, "report", None)]
-    parts += [outcome.capacity, outcome.margin]
+    parts += [outcome.capacity, outcome.margin, *getattr(outcome, "failures", ())]
     return [p for p in parts if p is not None]

@@ -51,6 +51,15 @@ MAX_MOMENT_NM = 1e13
 """Largest load components accepted: a million times the heaviest part (15 t) is still inside;
 beyond, the numbers are a typo or an overflow, not a load."""
 
+LOAD_RANGE = 1e7
+"""The largest load twin solves, as a multiple of phi's own force scale sqrt(W_i / W_p) (in
+the scenario's force unit; 224 N for the shipped kN scenarios, so 2.2e9 N). Eq. 14's optimum
+keeps each contact about that scale inside its cone, so at a load L the forces sit a share
+sqrt(W_i / W_p) / L from the cone boundary: beyond 1e-7, Newton's steps and the KKT test
+drown in the rounding of phi's gradient (measured: 24 load directions on the shipped
+fixtures converge at 1e9 N and 3e10 N; at 1e10 N and 1e11 N one to five of them stop on the
+iteration limit, at 1e12 N most). The validator refuses larger loads naming this range."""
+
 MAX_LENGTH_M = 1e3
 MAX_MASS_KG = 1e8
 MAX_GRAVITY_MPS2 = 1e3
@@ -73,6 +82,14 @@ Acceleration = Annotated[float, Field(strict=True, ge=-MAX_GRAVITY_MPS2, le=MAX_
                                       allow_inf_nan=False)]
 Weight = Annotated[float, Field(strict=True, ge=WEIGHT_RANGE[0], le=WEIGHT_RANGE[1],
                                 allow_inf_nan=False)]
+
+
+def load_limit_N(wp: float, wi: float, force_unit: str) -> float:
+    """The largest load magnitude twin solves [N]: :data:`LOAD_RANGE` x sqrt(W_i / W_p) in the
+    force unit (moments count over the part radius)."""
+    from .units import force_scale
+
+    return LOAD_RANGE * float(np.sqrt(wi / wp)) * force_scale(force_unit)
 
 
 class _Table(StrictTable):
@@ -223,6 +240,25 @@ class Scenario(_Table):
     def _weight_needs_mass(self):
         if self.load.gravity_mps2 is not None and self.part.mass_kg is None:
             raise ValueError("load.gravity_mps2 needs part.mass_kg to turn gravity into a weight")
+        return self
+
+    @model_validator(mode="after")
+    def _load_within_the_solvers_range(self):
+        limit = load_limit_N(self.objective.wp, self.objective.wi, self.force_unit)
+        w = self.wrench_N
+        size = float(np.hypot(np.linalg.norm(w[:3]), np.linalg.norm(w[3:]) / self.part.radius_m))
+        if size > limit:
+            field = "load.wrench" if np.any(self.load.wrench) else "part.mass_kg"
+            wider = ("a larger objective.wi widens it" if self.force_unit == "kN"
+                     else "force_unit = 'kN' or a larger objective.wi widens it")
+            raise _FieldError(
+                field,
+                f"the load w = wrench - m g is {size:.4g} N (moments over R = "
+                f"{show(self.part.radius_m)} m), beyond the {limit:.4g} N twin solves: loads up "
+                f"to {LOAD_RANGE:.0e} x sqrt(W_i / W_p) in force_unit {self.force_unit!r} "
+                "(beyond, Eq. 14's optimum sits closer to the cone boundary than rounding "
+                f"resolves; {wider})",
+            )
         return self
 
     @model_validator(mode="after")

@@ -141,7 +141,11 @@ class Margin:
         lines.append(
             f"  worst direction: {worst.value / s:.3f} {unit} (moments as force at R = "
             f"{self.radius_m:g} m) along {worst.direction}; limited by {worst.limiting_clamp}")
-        lines.append(f"  safety factor on the load: {self.safety_factor:.4f}")
+        if np.isfinite(self.safety_factor):
+            lines.append(f"  safety factor on the load: {self.safety_factor:.4f}")
+        else:  # no load (or one that rounds to none next to the margins): nothing to scale
+            lines.append("  safety factor on the load: unbounded (the load is nil next to the "
+                         "margins above; JSON null)")
         return lines
 
 

@@ -20,6 +20,27 @@ if TYPE_CHECKING:
 BAR = 1e5  # [Pa]
 
 
+def bar_up(pressure_Pa: float, digits: int = 4) -> str:
+    """A least pressure in bar, rounded *up* to ``digits`` decimals: setting the printed value
+    holds (a value rounded to nearest can fall below the boundary it names)."""
+    import math
+
+    step = 10.0 ** -digits
+    value = pressure_Pa / BAR
+    if not math.isfinite(value):
+        return f"{value}"
+    up = math.ceil(value / step - 1e-9) * step  # -1e-9: a value already on the grid stays
+    return f"{up:.{digits}f}"
+
+
+def rating_pressure_Pa(arrays: Any) -> float:
+    """The least supply pressure at which some cylinder's rod force reaches its rating [Pa]
+    (rated force over eta x area, either stroke): above it a higher supply adds nothing."""
+    clamp = arrays.rated_clamp_N / (arrays.efficiency * arrays.clamp_area_m2)
+    back = arrays.rated_return_N / (arrays.efficiency * arrays.return_area_m2)
+    return float(np.minimum(clamp, back).min())
+
+
 @dataclass(frozen=True)
 class CapacityReport:
     """Each clamp's pressure against its supply, and the least supply that holds the load.
@@ -35,6 +56,8 @@ class CapacityReport:
             None (forces from elsewhere); with it the rows of the solve can be rebuilt.
         t: The rows' t of the solve: ``min-pressure``'s t_final (the peak over the reference
             pressure it was tie-broken at), else None.
+        rating_Pa: The supply at which the first cylinder reaches its rod-force rating
+            (:func:`rating_pressure_Pa`) [Pa]; a least supply above it is out of reach.
     """
 
     names: tuple[str, ...]
@@ -44,6 +67,7 @@ class CapacityReport:
     min_supply_pressure_Pa: float
     cmap: CylinderMap | None = None
     t: float | None = None
+    rating_Pa: float = float("inf")
 
     @property
     def supply_pressure_Pa(self) -> float:
@@ -59,25 +83,36 @@ class CapacityReport:
     @property
     def holds_at_supply(self) -> bool:
         """Some forces within the supply hold the load (the least supply is below it)."""
-        return self.min_supply_pressure_Pa <= self.supply_pressure_Pa
+        return self.min_supply_pressure_Pa <= min(self.supply_pressure_Pa, self.rating_Pa)
+
+    @property
+    def rating_binds(self) -> bool:
+        """The least supply is above the cylinders' rod-force rating: no supply holds."""
+        return self.min_supply_pressure_Pa > self.rating_Pa
 
     def json_fields(self) -> tuple[dict[str, Any], list[dict[str, Any]]]:
         top = {
             "supply_pressure_Pa": self.supply_pressure_Pa,
             "min_supply_pressure_Pa": float(self.min_supply_pressure_Pa),
             "holds_at_supply": self.holds_at_supply,
+            "rating_pressure_Pa": float(self.rating_Pa),
+            "rating_binds": self.rating_binds,
         }
         return top, [{"capacity_use": float(u)} for u in self.capacity_use]
 
     def text_lines(self) -> list[str]:
-        least, supply = self.min_supply_pressure_Pa / BAR, self.supply_pressure_Pa / BAR
+        supply = self.supply_pressure_Pa / BAR
         verdict = ("the supply holds it" if self.holds_at_supply
                    else f"the {supply:.3f} bar supply does not")
+        if self.rating_binds:
+            verdict += (f"; it is above the cylinders' rod-force rating (reached at "
+                        f"{self.rating_Pa / BAR:.4f} bar): no supply holds the load with these "
+                        "cylinders (larger bores or a higher rating do)")
         over = [n for n, u in zip(self.names, self.capacity_use) if u > 1]
         use = ", ".join(f"{n} {100 * u:.1f}" for n, u in zip(self.names, self.capacity_use))
         lines = [
-            (f"capacity: least supply pressure that holds the load {least:.4f} bar "
-             f"(min-pressure); {verdict}"),
+            (f"capacity: least supply pressure that holds the load "
+             f"{bar_up(self.min_supply_pressure_Pa)} bar (min-pressure, rounded up); {verdict}"),
             f"capacity use (needed pressure / supply) [%]: {use}",
         ]
         if over:
@@ -131,11 +166,17 @@ class CapacityShortfall:
         return lines
 
 
-def shortfall_message(min_supply_Pa: float, supply_Pa: float, rating_limited: bool) -> str:
+def shortfall_message(min_supply_Pa: float, supply_Pa: float, rating_limited: bool,
+                      rating_Pa: float = float("inf"), settled: bool = True) -> str:
     """The one-line account of a ``paper-limited`` load the arms cannot deliver."""
     text = (f"no clamp forces the arms can deliver at the {supply_Pa / BAR:.3f} bar supply hold "
             f"the load: the least supply pressure that holds it is "
-            f"{min_supply_Pa / BAR:.4f} bar")
-    if rating_limited:
-        text += " (and a cylinder's rod-force rating binds: see the remedies)"
+            f"{bar_up(min_supply_Pa)} bar (rounded up)")
+    if not settled:
+        text += (" at arm poses that did not settle (the arms are far outside their travel: "
+                 "indicative, not a boundary)")
+    if rating_limited or min_supply_Pa > rating_Pa:
+        text += (f"; a cylinder's rod-force rating binds (reached at {rating_Pa / BAR:.4f} bar "
+                 "supply): above it a higher supply adds no force, so no supply holds the load "
+                 "with these cylinders (larger bores or a higher rating do)")
     return text

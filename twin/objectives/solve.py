@@ -47,7 +47,13 @@ from ..scenario import OBJECTIVE_KINDS
 from ..solvers import native
 from ..solvers.result import ForceResult, History
 from .pose import PRESSURE_RTOL, Settled
-from .report import BAR, CapacityReport, CapacityShortfall, shortfall_message
+from .report import (
+    BAR,
+    CapacityReport,
+    CapacityShortfall,
+    rating_pressure_Pa,
+    shortfall_message,
+)
 
 if TYPE_CHECKING:
     from ..arm import FixtureArms
@@ -297,7 +303,36 @@ def least_supply_pressure(problem: ForceProblem, arms: FixtureArms, gravity_mps2
         raise SolverError(f"min-pressure: the core's driver stopped ({least.answer.status}) "
                           f"after {least.answer.iterations} Newton iterations; no least supply "
                           f"pressure")
+    if status == "not-settled":
+        raise SolverError(_unsettled(least))
+    _check_sound(problem, least.answer, "min-pressure")
     return _least(least, arms)
+
+
+def _unsettled(settled: Settled[ChainAnswer]) -> str:
+    """Why a least supply pressure whose arm poses did not settle is no boundary."""
+    return (f"min-pressure: the arms' poses did not settle in {settled.rounds} round"
+            f"{'s' if settled.rounds != 1 else ''} (the "
+            f"pressures at the answer's own pose still differ by {settled.error_Pa:.3g} Pa from "
+            "those it was solved with; the arms are far outside their travel at this load, "
+            "where the least pressure depends on where the poses start): no least supply "
+            "pressure")
+
+
+def _check_sound(problem: ForceProblem, answer: ChainAnswer, kind: str) -> None:
+    """Refuse an answer of the chain that is no answer: phi not finite, a force outside its
+    cone, the load not balanced, or a least peak that is not a positive number."""
+    x = np.asarray(answer.x)
+    residual = float(np.max(problem.equilibrium_residual_N(x)))
+    t_star = answer.t_star
+    if (np.isfinite(answer.phi) and bool(is_interior(x, problem.mu))
+            and residual <= 1e-6 * problem.load_norm_N()
+            and (t_star is None or (np.isfinite(t_star) and t_star > 0))):
+        return
+    raise SolverError(
+        f"{kind}: the core's chain ended outside the problem (phi = {answer.phi:.3g}, "
+        f"equilibrium residual {residual:.3g} N of a {problem.load_norm_N():.3g} N load) after "
+        f"{answer.iterations} Newton iterations ({answer.status}); no answer at this load")
 
 
 def _capacity_report(problem: ForceProblem, arms: FixtureArms, gravity: Any, kind: str,
@@ -306,7 +341,8 @@ def _capacity_report(problem: ForceProblem, arms: FixtureArms, gravity: Any, kin
     own = cylinder_map(arms.arrays, settled.q, gravity)
     t = settled.answer.t if kind == "min-pressure" else None
     return CapacityReport(problem.names, kind, own.pressure_Pa(forces),
-                          arms.arrays.supply_Pa.copy(), least, settled.cmap, t)
+                          arms.arrays.supply_Pa.copy(), least, settled.cmap, t,
+                          rating_pressure_Pa(arms.arrays))
 
 
 def _shortfall(problem: ForceProblem, arms: FixtureArms, gravity: Any, least: LeastPressure,
@@ -322,7 +358,8 @@ def _shortfall(problem: ForceProblem, arms: FixtureArms, gravity: Any, least: Le
     report = CapacityShortfall(problem.names, arms.arrays.supply_Pa.copy(),
                                least.min_supply_pressure_Pa, statics.pressure_Pa, remedies)
     return CapacityExceeded(
-        shortfall_message(least.min_supply_pressure_Pa, supply, rating_limited),
+        shortfall_message(least.min_supply_pressure_Pa, supply, rating_limited,
+                          rating_pressure_Pa(arms.arrays), least.settled.converged),
         wrench_N=problem.wrench_N, mu=problem.mu, supply_pressure_Pa=supply,
         min_supply_pressure_Pa=least.min_supply_pressure_Pa, remedies=remedies, report=report)
 
@@ -361,18 +398,27 @@ def solve_objective(problem: ForceProblem, kind: str, arms: FixtureArms, gravity
     gravity = _gravity(arms, gravity_mps2)
     x0, init_name = _start(problem, init)
     status, least_settled, limited = _chain(problem, arms, gravity, kind, x0)
+    if status == "failed":
+        raise SolverError(f"{kind}: the core's driver stopped ({least_settled.answer.status}) "
+                          f"after {least_settled.answer.iterations} Newton iterations; no "
+                          "least supply pressure and no answer")
+    _check_sound(problem, least_settled.answer, "min-pressure")
     least = _least(least_settled, arms)
     iterations, rounds = least_settled.answer.iterations, least_settled.rounds
     if kind == "min-pressure":
         settled = least_settled
         message = (f"min-pressure: least peak pressure {least.min_supply_pressure_Pa / BAR:.4f} "
                    f"bar; Eq. 14 among the forces within {100 * PEAK_RTOL:g} % of it")
+        if status == "not-settled":  # a peak at unsettled poses is no least: say so
+            message = _unsettled(least_settled).replace(": no least supply pressure",
+                                                        ": not converged")
     else:
         assert limited is not None  # paper-limited always has its own answer
         if status == "over-capacity":
             raise _shortfall(problem, arms, gravity, least,
                              rating_limited=limited.answer.rating_limited)
         settled = limited
+        _check_sound(problem, settled.answer, kind)
         iterations += settled.answer.iterations
         rounds += settled.rounds
         message = (f"paper-limited: Eq. 14 within the arms' capacity at the "
@@ -418,4 +464,5 @@ def capacity_report(outcome: Outcome) -> CapacityReport:
     return CapacityReport(outcome.problem.names, result.objective_kind, statics.pressure_Pa,
                           statics.supply_pressure_Pa, least,
                           None if solved is None else solved.cmap,
-                          None if solved is None else solved.t)
+                          None if solved is None else solved.t,
+                          rating_pressure_Pa(arms.arrays))

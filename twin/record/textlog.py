@@ -12,6 +12,7 @@ import numpy as np
 import rerun as rr
 
 from ..errors import InfeasibleLoad
+from ..feasibility import up
 from . import paths
 from .scene import format_force
 
@@ -19,7 +20,7 @@ from .scene import format_force
 def infeasible_text(error: InfeasibleLoad, unit: str) -> str:
     """Why there is no solution, with numbers and units."""
     w = error.unbalanced_wrench_N
-    min_mu = "none" if not np.isfinite(error.min_mu) else f"{error.min_mu:.4g}"
+    min_mu = "none" if not np.isfinite(error.min_mu) else up(error.min_mu)
     return (
         f"INFEASIBLE LOAD, no clamp forces exist: {error}. Unbalanced wrench: "
         f"F = ({', '.join(format_force(v, unit) for v in w[:3])}), "
