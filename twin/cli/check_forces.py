@@ -14,15 +14,11 @@ from . import EXIT_INFEASIBLE, EXIT_OK
 
 
 def _numbers(text: str, field: str, count: int | None = None) -> list[float]:
-    from ..errors import ScenarioError
+    """Comma-separated numbers, as strict as the scenario's (:func:`twin.validation.parse_numbers`:
+    no ``1_0``, no full-width digits, no inf or nan)."""
+    from ..validation import parse_numbers
 
-    try:
-        values = [float(v) for v in text.replace(" ", "").split(",") if v != ""]
-    except ValueError:
-        raise ScenarioError(field, f"must be comma-separated numbers, got {text!r}") from None
-    if count is not None and len(values) != count:
-        raise ScenarioError(field, f"needs {count} comma-separated numbers, got {len(values)}")
-    return values
+    return parse_numbers(text, field, count)
 
 
 def add_parser(subparsers) -> None:

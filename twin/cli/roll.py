@@ -57,10 +57,17 @@ def add_parser(subparsers) -> None:
 
 
 def csv_text(columns: dict) -> str:
-    """CSV of equal-length columns (the header carries the units)."""
+    """CSV of equal-length columns (the header carries the units), written by the csv module:
+    a column named after a clamp with a comma or a quote in its name is quoted, not split."""
+    import csv
+    import io
+
     names = list(columns)
-    rows = zip(*(columns[n] for n in names))
-    return "\n".join([",".join(names)] + [",".join(f"{v:.9g}" for v in row) for row in rows]) + "\n"
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(names)
+    writer.writerows([f"{v:.9g}" for v in row] for row in zip(*(columns[n] for n in names)))
+    return out.getvalue()
 
 
 def run(args: argparse.Namespace) -> int:

@@ -114,7 +114,8 @@ class Margin:
                 "axes": [a.json() for a in self.axes],
                 "worst": None if self.worst is None else {
                     **self.worst.json(),
-                    "direction_vector": (self.worst.wrench_N / self.worst.value).tolist(),
+                    "direction_vector": (None if not self.worst.value else
+                                         (self.worst.wrench_N / self.worst.value).tolist()),
                 },
                 "safety_factor": self.safety_factor,
             }
@@ -132,15 +133,22 @@ class Margin:
                            f"{self.safety_factor:.4f} x the load (safety factor < 1)")]
         lines = [head]
         for a in self.axes:
-            value = a.value or 0.0  # every axis has a value when the load is held
+            if a.value is None:  # this axis's ray did not solve: say so, not 0
+                lines.append(f"  {a.direction:<11} {'not found':>13}   (its ray did not solve)")
+                continue
+            value = a.value
             text = (f"{value / s:10.3f} {unit}" if a.unit == "N"
                     else f"{value / s:10.3f} {unit} m")
             lines.append(f"  {a.direction:<11} {text}   limited by {a.limiting_clamp}")
         worst = self.worst
-        assert worst is not None and worst.value is not None  # held: the worst was solved
-        lines.append(
-            f"  worst direction: {worst.value / s:.3f} {unit} (moments as force at R = "
-            f"{self.radius_m:g} m) along {worst.direction}; limited by {worst.limiting_clamp}")
+        if worst is None or worst.value is None:  # the worst-direction search gave no ray
+            lines.append("  worst direction: not found (the ray-normal search ended without a "
+                         "ray leaving the holdable set; the axes above stand)")
+        else:
+            lines.append(
+                f"  worst direction: {worst.value / s:.3f} {unit} (moments as force at R = "
+                f"{self.radius_m:g} m) along {worst.direction}; limited by "
+                f"{worst.limiting_clamp}")
         if np.isfinite(self.safety_factor):
             lines.append(f"  safety factor on the load: {self.safety_factor:.4f}")
         else:  # no load (or one that rounds to none next to the margins): nothing to scale

@@ -114,8 +114,12 @@ def iteration_figure(
         "x: its last iterate before it left a cone)",
         fontsize=10,
     )
+    from ..io import save_figure
+
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    try:
+        save_figure(fig, path, dpi=110)  # atomic: a figure is replaced only by a complete one
+    finally:
+        plt.close(fig)
     return path
