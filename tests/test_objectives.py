@@ -91,7 +91,8 @@ def test_paper_limited_paper_example_exits_3_with_the_least_supply(paper, paper_
     assert error.min_supply_pressure_Pa == pytest.approx(least.capacity.min_supply_pressure_Pa,
                                                          rel=1e-9)
     assert error.supply_pressure_Pa == 6e5
-    assert f"{error.min_supply_pressure_Pa / BAR:.4f} bar" in str(error)
+    printed = float(str(error).split("holds it is ")[1].split(" bar")[0])  # rounded up
+    assert 0 <= printed - error.min_supply_pressure_Pa / BAR < 1e-4
     assert error.remedies and all("smallest ISO 15552 bore" in m[0]
                                   for m in error.remedies.values())
 

@@ -69,9 +69,9 @@ def test_a_strict_table_takes_integers_for_reals_and_leaves_text_alone():
 
 
 @pytest.mark.parametrize("module, model, data, field", [
-    ("twin.dynamics.options", "MotionOptions", {"rate_deg_per_s": True}, "motion.rate_deg_per_s"),
-    ("twin.dynamics.options", "MotionOptions", {"settle_s": "1"}, "motion.settle_s"),
-    ("twin.dynamics.options", "MotionOptions",
+    ("twin.motion.options", "MotionOptions", {"rate_deg_per_s": True}, "motion.rate_deg_per_s"),
+    ("twin.motion.options", "MotionOptions", {"settle_s": "1"}, "motion.settle_s"),
+    ("twin.motion.options", "MotionOptions",
      {"inertia_kgm2": [[1, 0, 0], [0, "1", 0], [0, 0, 1]]}, "motion.inertia_kgm2"),
     ("twin.dynamics.options", "PneumaticOptions", {"squeeze_Pa": "2e5"}, "pneumatics.squeeze_Pa"),
     ("twin.dynamics.options", "PneumaticOptions", {"kp_per_Pa": True}, "pneumatics.kp_per_Pa"),

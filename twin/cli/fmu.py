@@ -146,7 +146,7 @@ def _validate(fmus: list[str]) -> int:
     for fmu in fmus:
         problem = not_an_fmu(fmu)
         if problem:
-            print(problem)
+            print(f"twin: bad input: {problem}", file=sys.stderr)  # a refusal: on stderr
             worst = EXIT_BAD_INPUT
             continue
         problems = validate(fmu)
@@ -185,7 +185,7 @@ def _cross_check(fmus: list[str], root: str) -> int:
     for fmu in fmus:
         problem = not_an_fmu(fmu)
         if problem:
-            print(problem)
+            print(f"twin: bad input: {problem}", file=sys.stderr)
             return EXIT_BAD_INPUT
         for model_dir in export_cross_check(fmu, root):
             found = validate_test_fmu(str(model_dir))
@@ -211,7 +211,7 @@ def _info(fmu: str) -> int:
 
     problem = not_an_fmu(fmu)
     if problem:
-        print(problem, file=sys.stderr)
+        print(f"twin: bad input: {problem}", file=sys.stderr)
         return EXIT_BAD_INPUT
     try:
         md = read_model_description(fmu)

@@ -398,10 +398,6 @@ def solve_objective(problem: ForceProblem, kind: str, arms: FixtureArms, gravity
     gravity = _gravity(arms, gravity_mps2)
     x0, init_name = _start(problem, init)
     status, least_settled, limited = _chain(problem, arms, gravity, kind, x0)
-    if status == "failed":
-        raise SolverError(f"{kind}: the core's driver stopped ({least_settled.answer.status}) "
-                          f"after {least_settled.answer.iterations} Newton iterations; no "
-                          "least supply pressure and no answer")
     _check_sound(problem, least_settled.answer, "min-pressure")
     least = _least(least_settled, arms)
     iterations, rounds = least_settled.answer.iterations, least_settled.rounds
