@@ -484,3 +484,180 @@ def test_no_study_path_leaves_the_results_folder(tmp_path):
     for escape in ("../x.png", "/etc/x.png", "a/../../x.png"):
         with pytest.raises(twin.ScenarioError, match="outside the results folder"):
             inside(tmp_path, escape)
+
+
+# --- issue 22, round two ---------------------------------------------------------------------
+
+def _strict_json(path: Path):
+    """The JSON at ``path``, refusing Infinity and NaN (not JSON)."""
+    import json
+
+    def refuse(name):
+        raise AssertionError(f"{path} holds {name}, which is not JSON")
+
+    return json.loads(path.read_text(), parse_constant=refuse)
+
+
+@pytest.mark.parametrize("name", ["experiment-2t", "paper-15t"])
+def test_every_load_the_validator_accepts_solves_and_one_beyond_is_refused(name):
+    """At the accepted limit (LOAD_RANGE x sqrt(W_i / W_p)) Newton converges along every axis,
+    each sign, with equilibrium to 1e-9 of the load; 1 % beyond, the scenario is refused
+    naming load.wrench and the range (the validator's range is the solver's)."""
+    from twin.scenario import load_limit_N
+
+    scenario = twin.load_scenario(ROOT / "scenarios" / f"{name}.toml")
+    limit = load_limit_N(scenario.objective.wp, scenario.objective.wi, scenario.force_unit)
+    radius = scenario.part.radius_m
+    for j in range(6):
+        for sign in (1.0, -1.0):
+            wrench = np.zeros(6)
+            wrench[j] = sign * limit * (radius if j >= 3 else 1.0)
+            inside = scenario.updated({"load.wrench": list(0.999 * wrench),
+                                       "load.gravity_mps2": None})
+            result = twin.solve(inside)
+            assert result.converged, (j, sign, result.message)
+            assert result.equilibrium_residual_N <= 1e-9 * inside.problem().load_norm_N()
+            with pytest.raises(twin.ScenarioError, match="beyond the .* N twin solves") as caught:
+                scenario.updated({"load.wrench": list(1.01 * wrench), "load.gravity_mps2": None})
+            assert caught.value.field == "load.wrench"
+
+
+@pytest.mark.parametrize("wp, wi, unit", [(2.0, 0.1, "N"), (1.0, 1.0, "kN"), (1e3, 1e-3, "kN")])
+def test_the_load_range_follows_phis_own_force_scale(wp, wi, unit):
+    """The range is a multiple of sqrt(W_i / W_p) in the force unit, not a fixed number of
+    newtons: at the limit of each weighting the solve converges (a second check of the law
+    behind LOAD_RANGE, at other weights and units than the shipped ones)."""
+    from twin.scenario import load_limit_N
+
+    base = twin.load_scenario(ROOT / "scenarios" / "experiment-2t.toml")
+    scenario = base.updated({"objective.wp": wp, "objective.wi": wi, "force_unit": unit,
+                             "load.gravity_mps2": None})
+    limit = load_limit_N(wp, wi, unit)
+    assert limit == pytest.approx(1e7 * np.sqrt(wi / wp) * (1e3 if unit == "kN" else 1.0))
+    problem = scenario.problem()
+    for d in np.eye(3):
+        result = twin.solve(problem.with_load(np.concatenate([d * 0.999 * limit, np.zeros(3)])))
+        assert result.converged, result.message
+
+
+def test_a_failed_capacity_step_keeps_the_answer(tmp_path, capsys, monkeypatch):
+    """The least-supply step raising: twin solve still prints the table and writes the forces,
+    with the reason beside them (text and JSON: capacity null, capacity_error), exit 0."""
+    import twin.objectives
+
+    def broken(outcome):
+        raise twin.SolverError("min-pressure: injected failure")
+
+    monkeypatch.setattr(twin.objectives, "capacity_report", broken)
+    code, text = _run(capsys, "solve", ROOT / "scenarios" / "experiment-2t.toml",
+                      "--json", tmp_path / "o.json")
+    assert code == 0, text
+    assert "objective phi = 62.17925" in text
+    assert ("capacity: no least supply pressure (the force targets above stand): min-pressure: "
+            "injected failure") in text
+    data = _strict_json(tmp_path / "o.json")
+    assert data["capacity"] is None and data["capacity_error"] == "min-pressure: injected failure"
+    assert len(data["clamps"]) == 8
+
+
+def test_at_2e9_newtons_the_answer_stands_and_its_json_is_json(tmp_path, capsys):
+    """Inside the load range but far beyond the arms' travel: the forces balance the load to
+    1e-9 of it (recomputed here from the JSON's forces and the clamping matrix), the capacity
+    step says why it has no number, the JSON is standard."""
+    code, text = _run(capsys, "solve", BAD / "load-2e9.toml", "--json", tmp_path / "o.json")
+    assert code == 0, text
+    data = _strict_json(tmp_path / "o.json")
+    scenario = twin.load_scenario(BAD / "load-2e9.toml")
+    problem = scenario.problem()
+    forces = np.array([c["force_N"] for c in data["clamps"]])
+    x = problem.from_object_frame(forces)
+    residual = problem.equilibrium_residual_N(x)
+    assert residual <= 1e-9 * problem.load_norm_N()
+    assert "did not settle" in data["capacity_error"]
+
+
+def _printed_least_supply_bar(text: str) -> float:
+    return float(text.split("least supply pressure that holds the load ")[1].split(" bar")[0])
+
+
+def test_the_printed_least_supply_holds_and_a_step_below_does_not(tmp_path, capsys):
+    """The least supply is printed rounded up: paper-limited with the printed value as the
+    supply holds the load (exit 0), with 1e-4 bar less it does not (exit 3)."""
+    scenario = ROOT / "scenarios" / "experiment-2t.toml"
+    code, text = _run(capsys, "solve", scenario)
+    assert code == 0
+    least = _printed_least_supply_bar(text)
+    codes = []
+    for supply in (least, least - 1e-4):
+        path = tmp_path / f"s{supply}.toml"
+        path.write_text(scenario.read_text() + f"\n[arm]\nsupply_pressure_Pa = {supply * 1e5!r}\n")
+        codes.append(_run(capsys, "solve", path, "--objective", "paper-limited")[0])
+    assert codes == [0, 3]
+
+
+def test_the_printed_least_mu_holds():
+    """The smallest mu is printed rounded up to 6 digits: at the printed value the six clamps
+    lift the part (tan 30 deg is the closed form), 1e-5 below it they do not."""
+    import re
+
+    with pytest.raises(twin.InfeasibleLoad) as caught:
+        twin.solve(_six_up(0.5))
+    printed = float(re.search(r"mu = ([0-9.e+-]+) \(rounded up", str(caught.value)).group(1))
+    assert printed >= np.tan(np.radians(30)) and printed - np.tan(np.radians(30)) < 1e-5
+    assert twin.solve(_six_up(printed)).converged
+    with pytest.raises(twin.InfeasibleLoad):
+        twin.solve(_six_up(printed - 1e-5))
+
+
+@pytest.mark.parametrize("scale", [1e-9, 1e-6, 1e-3])
+def test_a_load_below_one_newton_is_not_held_on_the_cone_boundary(scale):
+    """0.02 mN to 20 N lifted by six clamps below tan 30 deg: the least mu is tan 30 deg at
+    every scale, and the message no longer says 'held only on the cone boundary' (the 1 N
+    floor of load_norm_N made any load below 1 N look balanced)."""
+    with pytest.raises(twin.InfeasibleLoad) as caught:
+        twin.solve(_six_up(np.tan(np.radians(30)) * 0.99, scale))
+    assert caught.value.min_mu == pytest.approx(np.tan(np.radians(30)), rel=1e-5)
+    assert "cone boundary" not in str(caught.value)
+
+
+def _big_ring(n: int, path: Path) -> Path:
+    """experiment-2t with n clamps evenly on a 50 m ring (pads 63 mm apart at n = 5000)."""
+    base = (ROOT / "scenarios" / "experiment-2t.toml").read_text()
+    head = base.split("[[fixture.clamps]]")[0].replace("radius_m = 0.7", "radius_m = 50.0")
+    clamps = "".join(f"[[fixture.clamps]]\nangle_deg = {360 * i / n + 0.1:.6f}\n"
+                     for i in range(n))
+    path.write_text(head + clamps + "\n" + base[base.index("[load]"):])
+    return path
+
+
+HOLD_RSS = """
+import resource, sys
+from twin.cli import main
+code = main(["hold", sys.argv[1], "--from-solve", "--quiet"])
+print(code, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
+@pytest.mark.slow
+def test_twin_hold_on_2000_clamps_stays_under_a_gigabyte(tmp_path):
+    """twin hold --from-solve (the solve, its capacity step, the forward twin, the limit
+    programs) on 2000 clamps: peak RSS under 1 GB, measured by resource in a subprocess
+    (about 0.49 GB here; 0.20 / 0.25 / 0.33 GB at 250 / 500 / 1000: linear in N)."""
+    path = _big_ring(2000, tmp_path / "big.toml")
+    out = subprocess.run([sys.executable, "-c", HOLD_RSS, str(path)], capture_output=True,
+                         text=True, timeout=900, cwd=tmp_path, check=False)
+    assert "Traceback" not in out.stderr, out.stderr
+    code, rss_kB = out.stdout.split()[-2:]
+    assert code == "0", out.stdout[-2000:]
+    assert int(rss_kB) < 1024**2
+
+
+@pytest.mark.slow
+def test_twin_hold_on_5000_clamps_answers_without_a_traceback(tmp_path):
+    """5000 clamps: an answer (exit 0 held, 3 not held), never an ArrayMemoryError."""
+    path = _big_ring(5000, tmp_path / "big.toml")
+    out = subprocess.run([sys.executable, "-m", "twin.cli", "hold", str(path), "--from-solve"],
+                         capture_output=True, text=True, timeout=1800, cwd=tmp_path,
+                         check=False)
+    assert out.returncode in (0, 3), out.stderr[-2000:]
+    assert "Traceback" not in out.stderr and "MemoryError" not in out.stderr

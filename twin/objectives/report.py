@@ -14,19 +14,28 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .pose import PRESSURE_RTOL
+
 if TYPE_CHECKING:
     from ..arm.capacity import CylinderMap
 
 BAR = 1e5  # [Pa]
 
 
-def bar_up(pressure_Pa: float, digits: int = 4) -> str:
-    """A least pressure in bar, rounded *up* to ``digits`` decimals: setting the printed value
-    holds (a value rounded to nearest can fall below the boundary it names)."""
+LEAST_HEADROOM = 4 * PRESSURE_RTOL
+"""Share added to a least supply pressure before it is rounded up for print: twice the
+capacity reserve ``paper-limited`` keeps (2 x PRESSURE_RTOL), so that paper-limited holds at
+the printed supply (measured: at least x (1 + 1e-6) it does not, at x (1 + 1e-5) it does)."""
+
+
+def bar_up(pressure_Pa: float, digits: int = 4, headroom: float = LEAST_HEADROOM) -> str:
+    """A least pressure in bar, raised by ``headroom`` and rounded *up* to ``digits``
+    decimals: setting the printed value holds (a value rounded to nearest can fall below the
+    boundary it names)."""
     import math
 
     step = 10.0 ** -digits
-    value = pressure_Pa / BAR
+    value = pressure_Pa * (1.0 + headroom) / BAR
     if not math.isfinite(value):
         return f"{value}"
     up = math.ceil(value / step - 1e-9) * step  # -1e-9: a value already on the grid stays
@@ -175,8 +184,13 @@ def shortfall_message(min_supply_Pa: float, supply_Pa: float, rating_limited: bo
     if not settled:
         text += (" at arm poses that did not settle (the arms are far outside their travel: "
                  "indicative, not a boundary)")
-    if rating_limited or min_supply_Pa > rating_Pa:
+    if min_supply_Pa > rating_Pa:
         text += (f"; a cylinder's rod-force rating binds (reached at {rating_Pa / BAR:.4f} bar "
                  "supply): above it a higher supply adds no force, so no supply holds the load "
                  "with these cylinders (larger bores or a higher rating do)")
+    elif rating_limited and supply_Pa < min_supply_Pa * (1.0 + LEAST_HEADROOM):
+        text += (f" (the supply is within paper-limited's capacity reserve of "
+                 f"{LEAST_HEADROOM / 2:g} of the least)")
+    elif rating_limited:
+        text += " (and a cylinder's rod-force rating binds: see the remedies)"
     return text
