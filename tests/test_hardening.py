@@ -661,3 +661,17 @@ def test_twin_hold_on_5000_clamps_answers_without_a_traceback(tmp_path):
                          check=False)
     assert out.returncode in (0, 3), out.stderr[-2000:]
     assert "Traceback" not in out.stderr and "MemoryError" not in out.stderr
+
+
+def test_a_pressure_scale_range_is_printed_inside_itself(tmp_path, capsys):
+    """Not held at the min-pressure answer (exit 3): the printed factor range lies inside the
+    JSON's (least rounded up, largest down) and above 1 (the pressures as set do not hold,
+    so no printed factor below 1 says they would: the 'NOT HELD ... x0.9996' of issue 22)."""
+    code, text = _run(capsys, "hold", ROOT / "scenarios" / "experiment-2t.toml", "--from-solve",
+                      "--objective", "min-pressure", "--json", tmp_path / "h.json")
+    assert code == 3, text
+    low, high = _strict_json(tmp_path / "h.json")["pressure_scale_range"]
+    line = text.split("pressure scale for the verdict margin: x")[1]
+    shown_low, shown_high = float(line.split(" to x")[0]), float(line.split(" to x")[1].split()[0])
+    assert low <= shown_low < low + 1e-4 and high - 1e-4 < shown_high <= high
+    assert shown_low > 1.0

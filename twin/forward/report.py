@@ -108,8 +108,11 @@ def hold_lines(r: HoldResult) -> list[str]:
             lines.append(mode)
         if r.pressure_scale_range is not None:
             lo, hi = r.pressure_scale_range
-            top = f"x{hi:.4f}" if np.isfinite(hi) else "any larger factor"
-            lines.append(f"pressure scale for the verdict margin: x{lo:.4f} to {top} on every "
+            # the range printed inside itself: its least rounded up, its largest down
+            lo_text = f"{np.ceil(lo * 1e4 * (1 - 1e-12)) / 1e4:.4f}"
+            top = (f"x{np.floor(hi * 1e4 * (1 + 1e-12)) / 1e4:.4f}" if np.isfinite(hi)
+                   else "any larger factor")
+            lines.append(f"pressure scale for the verdict margin: x{lo_text} to {top} on every "
                          f"pressure (peak {lo * r.pressures_Pa.max() / BAR:.3f} bar at the "
                          "least; statically: the forward check decides)")
         elif r.lambda_max is not None or r.lambda_min is not None:
