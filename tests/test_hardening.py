@@ -675,3 +675,28 @@ def test_a_pressure_scale_range_is_printed_inside_itself(tmp_path, capsys):
     shown_low, shown_high = float(line.split(" to x")[0]), float(line.split(" to x")[1].split()[0])
     assert low <= shown_low < low + 1e-4 and high - 1e-4 < shown_high <= high
     assert shown_low > 1.0
+
+
+@pytest.mark.parametrize("mass_kg", [2e4, 2e6])
+def test_paper_and_min_pressure_agree_on_the_least_supply(tmp_path, capsys, mass_kg):
+    """x10 and x1000 the 2 t part: the paper objective's capacity step (the min-pressure chain
+    from the paper forces) and the min-pressure objective (from the fixture's own start) give
+    the same least supply where the arms' poses settle (x10: 11.04 bar), and neither gives a
+    boundary where they do not (x1000: the paper's step says why, min-pressure's number is
+    marked indicative and its answer not converged) -- never 1075 bar beside 526 bar."""
+    base = (ROOT / "scenarios" / "experiment-2t.toml").read_text()
+    path = tmp_path / "heavy.toml"
+    path.write_text(base.replace("mass_kg = 2000\n", f"mass_kg = {mass_kg!r}\n"))
+    out = {}
+    for kind in ("paper", "min-pressure"):
+        code, text = _run(capsys, "solve", path, "--objective", kind, "--json", tmp_path / kind)
+        out[kind] = (code, _strict_json(tmp_path / kind))
+    (paper_code, paper), (least_code, least) = out["paper"], out["min-pressure"]
+    assert paper_code == 0
+    if mass_kg == 2e4:
+        assert least_code == 0 and least["min_supply_settled"] is True
+        assert paper["min_supply_pressure_Pa"] == pytest.approx(least["min_supply_pressure_Pa"],
+                                                                rel=1e-6)
+    else:
+        assert paper["capacity"] is None and "did not settle" in paper["capacity_error"]
+        assert least_code == 1 and least["min_supply_settled"] is False

@@ -23,7 +23,7 @@ import numpy as np
 from .errors import InfeasibleLoad, ScenarioError, SolverError
 from .frames import roll_gravity
 from .problem import ForceProblem
-from .scenario import Scenario
+from .scenario import Scenario, check_load_range
 from .solvers import ForceResult, Iterate, result_from_forces, solve
 
 if TYPE_CHECKING:  # the arms (Pinocchio) and the objectives load only when a chain needs them
@@ -148,6 +148,8 @@ def run(
     """
     model = arm_model(scenario, arms)
     problem = scenario.problem(wrench_N=wrench_N)
+    if wrench_N is not None:  # a load from elsewhere (a roll, a study): the scenario's range
+        check_load_range(scenario, problem.wrench_N)
     gravity = _gravity(model, gravity_mps2)
     kind = objective or scenario.objective.kind
     try:

@@ -92,6 +92,30 @@ def load_limit_N(wp: float, wi: float, force_unit: str) -> float:
     return LOAD_RANGE * float(np.sqrt(wi / wp)) * force_scale(force_unit)
 
 
+def load_range_reason(scenario: Any, wrench_N: Any) -> str | None:
+    """Why the load w (6,) [N, N m] is beyond what twin solves on ``scenario``, or None."""
+    limit = load_limit_N(scenario.objective.wp, scenario.objective.wi, scenario.force_unit)
+    w = np.asarray(wrench_N, dtype=float)
+    radius = scenario.part.radius_m
+    size = float(np.hypot(np.linalg.norm(w[:3]), np.linalg.norm(w[3:]) / radius))
+    if size <= limit:
+        return None
+    wider = ("a larger objective.wi widens it" if scenario.force_unit == "kN"
+             else "force_unit = 'kN' or a larger objective.wi widens it")
+    return (f"the load w = wrench - m g is {size:.4g} N (moments over R = {show(radius)} m), "
+            f"beyond the {limit:.4g} N twin solves: loads up to {LOAD_RANGE:.0e} x "
+            f"sqrt(W_i / W_p) in force_unit {scenario.force_unit!r} (beyond, Eq. 14's optimum "
+            f"sits closer to the cone boundary than rounding resolves; {wider})")
+
+
+def check_load_range(scenario: Any, wrench_N: Any) -> None:
+    """Raise a ScenarioError (field ``load``) for a load beyond :func:`load_limit_N` that
+    comes from elsewhere than the scenario's own fields (a roll's dynamic wrench, a study)."""
+    reason = load_range_reason(scenario, wrench_N)
+    if reason:
+        raise ScenarioError("load", reason)
+
+
 class _Table(StrictTable):
     """A scenario table: unknown fields refused, strict numbers (:class:`StrictTable`)."""
 
@@ -244,21 +268,10 @@ class Scenario(_Table):
 
     @model_validator(mode="after")
     def _load_within_the_solvers_range(self):
-        limit = load_limit_N(self.objective.wp, self.objective.wi, self.force_unit)
-        w = self.wrench_N
-        size = float(np.hypot(np.linalg.norm(w[:3]), np.linalg.norm(w[3:]) / self.part.radius_m))
-        if size > limit:
-            field = "load.wrench" if np.any(self.load.wrench) else "part.mass_kg"
-            wider = ("a larger objective.wi widens it" if self.force_unit == "kN"
-                     else "force_unit = 'kN' or a larger objective.wi widens it")
-            raise _FieldError(
-                field,
-                f"the load w = wrench - m g is {size:.4g} N (moments over R = "
-                f"{show(self.part.radius_m)} m), beyond the {limit:.4g} N twin solves: loads up "
-                f"to {LOAD_RANGE:.0e} x sqrt(W_i / W_p) in force_unit {self.force_unit!r} "
-                "(beyond, Eq. 14's optimum sits closer to the cone boundary than rounding "
-                f"resolves; {wider})",
-            )
+        field = "load.wrench" if np.any(self.load.wrench) else "part.mass_kg"
+        reason = load_range_reason(self, self.wrench_N)
+        if reason:
+            raise _FieldError(field, reason)
         return self
 
     @model_validator(mode="after")

@@ -67,6 +67,8 @@ class CapacityReport:
             pressure it was tie-broken at), else None.
         rating_Pa: The supply at which the first cylinder reaches its rod-force rating
             (:func:`rating_pressure_Pa`) [Pa]; a least supply above it is out of reach.
+        settled: The least supply was found at arm poses that settled; False: the arms are
+            far outside their travel and the number is indicative, not a boundary.
     """
 
     names: tuple[str, ...]
@@ -77,6 +79,7 @@ class CapacityReport:
     cmap: CylinderMap | None = None
     t: float | None = None
     rating_Pa: float = float("inf")
+    settled: bool = True
 
     @property
     def supply_pressure_Pa(self) -> float:
@@ -106,11 +109,14 @@ class CapacityReport:
             "holds_at_supply": self.holds_at_supply,
             "rating_pressure_Pa": float(self.rating_Pa),
             "rating_binds": self.rating_binds,
+            "min_supply_settled": self.settled,
         }
         return top, [{"capacity_use": float(u)} for u in self.capacity_use]
 
     def text_lines(self) -> list[str]:
         supply = self.supply_pressure_Pa / BAR
+        caveat = ("" if self.settled else
+                  "; at arm poses that did not settle: indicative, not a boundary")
         verdict = ("the supply holds it" if self.holds_at_supply
                    else f"the {supply:.3f} bar supply does not")
         if self.rating_binds:
@@ -121,7 +127,8 @@ class CapacityReport:
         use = ", ".join(f"{n} {100 * u:.1f}" for n, u in zip(self.names, self.capacity_use))
         lines = [
             (f"capacity: least supply pressure that holds the load "
-             f"{bar_up(self.min_supply_pressure_Pa)} bar (min-pressure, rounded up); {verdict}"),
+             f"{bar_up(self.min_supply_pressure_Pa)} bar (min-pressure, rounded up{caveat}); "
+             f"{verdict}"),
             f"capacity use (needed pressure / supply) [%]: {use}",
         ]
         if over:

@@ -336,13 +336,14 @@ def _check_sound(problem: ForceProblem, answer: ChainAnswer, kind: str) -> None:
 
 
 def _capacity_report(problem: ForceProblem, arms: FixtureArms, gravity: Any, kind: str,
-                     settled: Settled[ChainAnswer], least: float) -> CapacityReport:
+                     settled: Settled[ChainAnswer], least: float,
+                     least_settled: bool = True) -> CapacityReport:
     forces = problem.to_object_frame(settled.answer.x)
     own = cylinder_map(arms.arrays, settled.q, gravity)
     t = settled.answer.t if kind == "min-pressure" else None
     return CapacityReport(problem.names, kind, own.pressure_Pa(forces),
                           arms.arrays.supply_Pa.copy(), least, settled.cmap, t,
-                          rating_pressure_Pa(arms.arrays))
+                          rating_pressure_Pa(arms.arrays), least_settled)
 
 
 def _shortfall(problem: ForceProblem, arms: FixtureArms, gravity: Any, least: LeastPressure,
@@ -436,7 +437,7 @@ def solve_objective(problem: ForceProblem, kind: str, arms: FixtureArms, gravity
         history=history, kkt_residual=float(answer.kkt), multipliers=np.asarray(answer.nu),
         start_x=x0, wall_time_s=time.perf_counter() - t0, objective_kind=kind,
         capacity=_capacity_report(problem, arms, gravity, kind, settled,
-                                  least.min_supply_pressure_Pa),
+                                  least.min_supply_pressure_Pa, least_settled.converged),
     )
 
 
@@ -461,4 +462,5 @@ def capacity_report(outcome: Outcome) -> CapacityReport:
                           statics.supply_pressure_Pa, least,
                           None if solved is None else solved.cmap,
                           None if solved is None else solved.t,
-                          rating_pressure_Pa(arms.arrays))
+                          rating_pressure_Pa(arms.arrays),
+                          True if solved is None else solved.settled)
