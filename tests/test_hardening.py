@@ -689,7 +689,7 @@ def test_paper_and_min_pressure_agree_on_the_least_supply(tmp_path, capsys, mass
     path.write_text(base.replace("mass_kg = 2000\n", f"mass_kg = {mass_kg!r}\n"))
     out = {}
     for kind in ("paper", "min-pressure"):
-        code, text = _run(capsys, "solve", path, "--objective", kind, "--json", tmp_path / kind)
+        code, _ = _run(capsys, "solve", path, "--objective", kind, "--json", tmp_path / kind)
         out[kind] = (code, _strict_json(tmp_path / kind))
     (paper_code, paper), (least_code, least) = out["paper"], out["min-pressure"]
     assert paper_code == 0

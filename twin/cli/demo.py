@@ -68,7 +68,9 @@ def run(args: argparse.Namespace) -> int:
         print(line)
 
     step("clamp arms (Pinocchio statics): cylinder pressures and limits")
-    for line in statics_summary_lines(statics) + outcome.capacity.text_lines():
+    parts = [outcome.capacity, *outcome.failures]  # a failed capacity step says why
+    for line in statics_summary_lines(statics) + [
+            line for part in parts if part is not None for line in part.text_lines()]:
         print(line)
     print(f"wrote {write_json(out / f'{scenario.name}.json', outcome_dict(outcome))}")
 

@@ -32,9 +32,13 @@ AXIS_COLUMNS = tuple(
 
 
 def _case_columns(outcome) -> dict[str, object]:
+    from ..errors import SolverError
     from ..objectives import capacity_report, disturbance_margin
 
-    least = capacity_report(outcome).min_supply_pressure_Pa
+    try:
+        least: float | None = capacity_report(outcome).min_supply_pressure_Pa
+    except SolverError:  # no least supply (poses that do not settle): an empty cell, the
+        least = None     # case's other columns stand
     margin = disturbance_margin(outcome)
     out = {"min_supply_pressure_Pa": least, "holds_at_supply": margin.held,
            "safety_factor": margin.safety_factor}
