@@ -48,8 +48,9 @@ MIN_CLAMP_SPACING_M = 0.05
 
 MAX_FORCE_N = 1e12
 MAX_MOMENT_NM = 1e13
-"""Largest load components accepted: a million times the heaviest part (15 t) is still inside;
-beyond, the numbers are a typo or an overflow, not a load."""
+"""Largest load components accepted field by field (beyond, the numbers are a typo or an
+overflow, not a load); the load as a whole, weight included, must also be within
+:data:`LOAD_RANGE` (2.2e9 N for the shipped scenarios), which binds first."""
 
 LOAD_RANGE = 1e7
 """The largest load twin solves, as a multiple of phi's own force scale sqrt(W_i / W_p) (in
