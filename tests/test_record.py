@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import twin
+from twin.feasibility import up
 from twin.pipeline import Outcome, run
 from twin.record import RecordingInputError, record_solve
 from twin.record.colors import cone_tint, cone_use_rgb
@@ -219,7 +220,7 @@ def test_an_infeasible_load_is_recorded_with_the_reason(experiment, tmp_path):
     ((_, text),) = data["log"]["TextLog:text"]
     assert level == ["ERROR"]
     assert "INFEASIBLE" in text[0] and str(caught.value) in text[0]
-    assert f"{caught.value.min_mu:.4g}" in text[0]
+    assert up(caught.value.min_mu, 4) in text[0]  # rounded up: that mu holds
     assert not any(e.endswith("/force") for e in data)
     assert {"fixture/part", "fixture/clamp_1/contact/cone"} <= set(data)
     np.testing.assert_allclose(

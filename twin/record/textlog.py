@@ -20,7 +20,7 @@ from .scene import format_force
 def infeasible_text(error: InfeasibleLoad, unit: str) -> str:
     """Why there is no solution, with numbers and units."""
     w = error.unbalanced_wrench_N
-    min_mu = "none" if not np.isfinite(error.min_mu) else up(error.min_mu)
+    min_mu = "none" if not np.isfinite(error.min_mu) else up(error.min_mu, 4)  # rounded up
     return (
         f"INFEASIBLE LOAD, no clamp forces exist: {error}. Unbalanced wrench: "
         f"F = ({', '.join(format_force(v, unit) for v in w[:3])}), "
