@@ -700,3 +700,22 @@ def test_paper_and_min_pressure_agree_on_the_least_supply(tmp_path, capsys, mass
     else:
         assert paper["capacity"] is None and "did not settle" in paper["capacity_error"]
         assert least_code == 1 and least["min_supply_settled"] is False
+
+
+@pytest.mark.slow
+def test_min_pressure_on_5000_clamps_answers_and_agrees_with_the_paper_step(tmp_path, capsys):
+    """5000 clamps on one 50 m ring: the min-pressure chain from the closure start drifts off
+    G x = w; it is retried from Eq. 14's forces and converges (exit 0), balancing the load to
+    1e-9 of it, with the least supply the paper objective's capacity step finds from the
+    paper forces (a second start)."""
+    path = _big_ring(5000, tmp_path / "big.toml")
+    least = {}
+    for kind in ("min-pressure", "paper"):
+        code, text = _run(capsys, "solve", path, "--objective", kind, "--json", tmp_path / kind)
+        assert code == 0, text[-2000:]
+        least[kind] = _strict_json(tmp_path / kind)["min_supply_pressure_Pa"]
+    data = _strict_json(tmp_path / "min-pressure")
+    problem = twin.load_scenario(path).problem()
+    x = problem.from_object_frame(np.array([c["force_N"] for c in data["clamps"]]))
+    assert problem.equilibrium_residual_N(x) <= 1e-9 * problem.load_norm_N()
+    assert least["min-pressure"] == pytest.approx(least["paper"], rel=1e-6)

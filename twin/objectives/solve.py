@@ -299,6 +299,10 @@ def least_supply_pressure(problem: ForceProblem, arms: FixtureArms, gravity_mps2
     if x0 is None:
         x0, _ = _start(problem, None)
     status, least, _ = _chain(problem, arms, gravity, "min-pressure", x0)
+    if status == "failed" or not _sound(problem, least.answer):
+        retry = _eq14_start(problem)
+        if retry is not None:
+            status, least, _ = _chain(problem, arms, gravity, "min-pressure", retry)
     if status == "failed":
         raise SolverError(f"min-pressure: the core's driver stopped ({least.answer.status}) "
                           f"after {least.answer.iterations} Newton iterations; no least supply "
@@ -319,16 +323,36 @@ def _unsettled(settled: Settled[ChainAnswer]) -> str:
             "pressure")
 
 
-def _check_sound(problem: ForceProblem, answer: ChainAnswer, kind: str) -> None:
-    """Refuse an answer of the chain that is no answer: phi not finite, a force outside its
-    cone, the load not balanced, or a least peak that is not a positive number."""
+def _eq14_start(problem: ForceProblem) -> np.ndarray | None:
+    """Eq. 14's optimum as the chain's start after the fixture's own start failed (measured:
+    5000 clamps on one 50 m ring, where the barrier path from the closure start drifts off
+    G x = w and from Eq. 14's forces converges in 1.1 s); None if Eq. 14 has none."""
+    from ..solvers import solve
+
+    try:
+        eq14 = solve(problem)
+    except (SolverError, InfeasibleLoad):
+        return None
+    return np.array(eq14.x, dtype=float) if is_interior(eq14.x, problem.mu) else None
+
+
+def _sound(problem: ForceProblem, answer: ChainAnswer) -> bool:
+    """The chain's answer is an answer: phi finite, every force inside its cone, the load
+    balanced to 1e-6 of it, a least peak that is a positive number."""
     x = np.asarray(answer.x)
     residual = float(np.max(problem.equilibrium_residual_N(x)))
     t_star = answer.t_star
-    if (np.isfinite(answer.phi) and bool(is_interior(x, problem.mu))
-            and residual <= 1e-6 * problem.load_norm_N()
-            and (t_star is None or (np.isfinite(t_star) and t_star > 0))):
+    return bool(np.isfinite(answer.phi) and bool(is_interior(x, problem.mu))
+                and residual <= 1e-6 * problem.load_norm_N()
+                and (t_star is None or (np.isfinite(t_star) and t_star > 0)))
+
+
+def _check_sound(problem: ForceProblem, answer: ChainAnswer, kind: str) -> None:
+    """Refuse an answer of the chain that is no answer (:func:`_sound`)."""
+    if _sound(problem, answer):
         return
+    x = np.asarray(answer.x)
+    residual = float(np.max(problem.equilibrium_residual_N(x)))
     raise SolverError(
         f"{kind}: the core's chain ended outside the problem (phi = {answer.phi:.3g}, "
         f"equilibrium residual {residual:.3g} N of a {problem.load_norm_N():.3g} N load) after "
@@ -399,6 +423,11 @@ def solve_objective(problem: ForceProblem, kind: str, arms: FixtureArms, gravity
     gravity = _gravity(arms, gravity_mps2)
     x0, init_name = _start(problem, init)
     status, least_settled, limited = _chain(problem, arms, gravity, kind, x0)
+    if status == "failed" or not _sound(problem, least_settled.answer):
+        retry = _eq14_start(problem)  # a start the chain's barrier path reaches from
+        if retry is not None:
+            x0, init_name = retry, f"{init_name}, then Eq. 14"
+            status, least_settled, limited = _chain(problem, arms, gravity, kind, x0)
     _check_sound(problem, least_settled.answer, "min-pressure")
     least = _least(least_settled, arms)
     iterations, rounds = least_settled.answer.iterations, least_settled.rounds
