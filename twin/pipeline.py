@@ -80,6 +80,9 @@ class Outcome:
         failures: The auxiliary steps asked for that gave no answer
             (:class:`StepFailure`: capacity, margin), each with its reason; the result and
             the statics stand.
+        part: What the pad and the part do (:class:`twin.bounded.PartReport`: the wall's
+            deflection and stress, the felt patch, the binding bound), when the scenario has
+            a wall, a bound or the patch model; else None.
     """
 
     scenario: Scenario
@@ -93,6 +96,7 @@ class Outcome:
     margin: Margin | None = None
     objective_kind: str = "paper"
     failures: tuple[StepFailure, ...] = ()
+    part: Any = None
 
     @property
     def feasible(self) -> bool:
@@ -152,8 +156,15 @@ def run(
         check_load_range(scenario, problem.wrench_N)
     gravity = _gravity(model, gravity_mps2)
     kind = objective or scenario.objective.kind
+    part = None
     try:
-        if kind == "paper":
+        if _needs_bounded(scenario):  # the pad and the part (issue 23)
+            from .bounded import solve_case
+
+            problem, result, part = solve_case(
+                scenario, wrench_N=wrench_N, kind=kind, model=model, gravity=gravity,
+                method=method, init=init, tol=tol, max_iter=max_iter, callback=callback)
+        elif kind == "paper":
             result = solve(problem, method=method, init=init, tol=tol, max_iter=max_iter,
                            callback=callback)
         else:
@@ -161,7 +172,18 @@ def run(
     except InfeasibleLoad as exc:
         return Outcome(scenario, problem, infeasible=exc, arms=model, gravity_mps2=gravity,
                        objective_kind=kind)
-    return _finish(scenario, problem, result, model, gravity, capacity, margin)
+    outcome = _finish(scenario, problem, result, model, gravity, capacity, margin)
+    if part is None:
+        return outcome
+    from .bounded import with_bounded_capacity
+
+    return with_bounded_capacity(replace(outcome, part=part))
+
+
+def _needs_bounded(scenario: Scenario) -> bool:
+    from .bounded import needs_bounded
+
+    return needs_bounded(scenario)
 
 
 def evaluate(

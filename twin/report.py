@@ -170,5 +170,6 @@ def outcome_lines(outcome) -> list[str]:
 
 def _extra_parts(outcome) -> list:
     parts = [getattr(outcome.infeasible, "report", None)]
-    parts += [outcome.capacity, outcome.margin, *getattr(outcome, "failures", ())]
+    parts += [outcome.capacity, outcome.margin, getattr(outcome, "part", None),
+              *getattr(outcome, "failures", ())]
     return [p for p in parts if p is not None]
