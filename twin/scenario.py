@@ -53,8 +53,18 @@ MIN_CLAMP_SPACING_M = 0.05
 
 MAX_FORCE_N = 1e12
 MAX_MOMENT_NM = 1e13
-"""Largest load components accepted: a million times the heaviest part (15 t) is still inside;
-beyond, the numbers are a typo or an overflow, not a load."""
+"""Largest load components accepted field by field (beyond, the numbers are a typo or an
+overflow, not a load); the load as a whole, weight included, must also be within
+:data:`LOAD_RANGE` (2.2e9 N for the shipped scenarios), which binds first."""
+
+LOAD_RANGE = 1e7
+"""The largest load twin solves, as a multiple of phi's own force scale sqrt(W_i / W_p) (in
+the scenario's force unit; 224 N for the shipped kN scenarios, so 2.2e9 N). Eq. 14's optimum
+keeps each contact about that scale inside its cone, so at a load L the forces sit a share
+sqrt(W_i / W_p) / L from the cone boundary: beyond 1e-7, Newton's steps and the KKT test
+drown in the rounding of phi's gradient (measured: 24 load directions on the shipped
+fixtures converge at 1e9 N and 3e10 N; at 1e10 N and 1e11 N one to five of them stop on the
+iteration limit, at 1e12 N most). The validator refuses larger loads naming this range."""
 
 MAX_LENGTH_M = 1e3
 MAX_MASS_KG = 1e8
@@ -80,6 +90,36 @@ Weight = Annotated[float, Field(strict=True, ge=WEIGHT_RANGE[0], le=WEIGHT_RANGE
                                 allow_inf_nan=False)]
 
 
+def load_limit_N(wp: float, wi: float, force_unit: str) -> float:
+    """The largest load magnitude twin solves [N]: :data:`LOAD_RANGE` x sqrt(W_i / W_p) in the
+    force unit (moments count over the part radius)."""
+    from .units import force_scale
+
+    return LOAD_RANGE * float(np.sqrt(wi / wp)) * force_scale(force_unit)
+
+
+def load_range_reason(scenario: Any, wrench_N: Any) -> str | None:
+    """Why the load w (6,) [N, N m] is beyond what twin solves on ``scenario``, or None."""
+    limit = load_limit_N(scenario.objective.wp, scenario.objective.wi, scenario.force_unit)
+    w = np.asarray(wrench_N, dtype=float)
+    radius = scenario.part.radius_m
+    size = float(np.hypot(np.linalg.norm(w[:3]), np.linalg.norm(w[3:]) / radius))
+    if size <= limit:
+        return None
+    wider = ("a larger objective.wi widens it" if scenario.force_unit == "kN"
+             else "force_unit = 'kN' or a larger objective.wi widens it")
+    return (f"the load w = wrench - m g is {size:.4g} N (moments over R = {show(radius)} m), "
+            f"beyond the {limit:.4g} N twin solves: loads up to {LOAD_RANGE:.0e} x "
+            f"sqrt(W_i / W_p) in force_unit {scenario.force_unit!r} (beyond, Eq. 14's optimum "
+            f"sits closer to the cone boundary than rounding resolves; {wider})")
+
+
+def check_load_range(scenario: Any, wrench_N: Any) -> None:
+    """Raise a ScenarioError (field ``load``) for a load beyond :func:`load_limit_N` that
+    comes from elsewhere than the scenario's own fields (a roll's dynamic wrench, a study)."""
+    reason = load_range_reason(scenario, wrench_N)
+    if reason:
+        raise ScenarioError("load", reason)
 PadSize = Annotated[float, Field(strict=True, gt=0, le=2.0, allow_inf_nan=False)]
 """A pad plate's side: at most 2 m (a pad is a hand's width, not a wall)."""
 
@@ -327,6 +367,14 @@ class Scenario(_Table):
     def _weight_needs_mass(self):
         if self.load.gravity_mps2 is not None and self.part.mass_kg is None:
             raise ValueError("load.gravity_mps2 needs part.mass_kg to turn gravity into a weight")
+        return self
+
+    @model_validator(mode="after")
+    def _load_within_the_solvers_range(self):
+        field = "load.wrench" if np.any(self.load.wrench) else "part.mass_kg"
+        reason = load_range_reason(self, self.wrench_N)
+        if reason:
+            raise _FieldError(field, reason)
         return self
 
     @model_validator(mode="after")

@@ -221,6 +221,7 @@ def solve_hardware(problem: ForceProblem, kind: str, arms: Any, gravity_mps2: An
     from ..arm.capacity import capacity_rows, cylinder_map, pressure_rows
     from ..objectives import PEAK_RTOL, CapacityReport, solve_objective
     from ..objectives.pose import settle
+    from ..objectives.report import rating_pressure_Pa
     from ..objectives.solve import CAPACITY_RESERVE
 
     t0 = time.perf_counter()
@@ -257,7 +258,8 @@ def solve_hardware(problem: ForceProblem, kind: str, arms: Any, gravity_mps2: An
     least_Pa = answer.t * reference
     capacity = CapacityReport(problem.names, kind, own.pressure_Pa(forces),
                               arms.arrays.supply_Pa.copy(), least_Pa, settled.cmap,
-                              answer.t * (1.0 + PEAK_RTOL) if kind == "min-pressure" else None)
+                              answer.t * (1.0 + PEAK_RTOL) if kind == "min-pressure" else None,
+                              rating_pressure_Pa(arms.arrays), settled.converged)
     message = (f"{kind} with the part's bounds (Clarabel, {settled.rounds} pose rounds, the "
                f"capacity at the answer's own pose to {settled.error_Pa:.1e} Pa): the unbounded "
                f"optimum broke {_broken(bounds, result.x)}; least peak pressure "

@@ -47,7 +47,13 @@ from ..scenario import OBJECTIVE_KINDS
 from ..solvers import native
 from ..solvers.result import ForceResult, History
 from .pose import PRESSURE_RTOL, Settled
-from .report import BAR, CapacityReport, CapacityShortfall, shortfall_message
+from .report import (
+    BAR,
+    CapacityReport,
+    CapacityShortfall,
+    rating_pressure_Pa,
+    shortfall_message,
+)
 
 if TYPE_CHECKING:
     from ..arm import FixtureArms
@@ -293,20 +299,75 @@ def least_supply_pressure(problem: ForceProblem, arms: FixtureArms, gravity_mps2
     if x0 is None:
         x0, _ = _start(problem, None)
     status, least, _ = _chain(problem, arms, gravity, "min-pressure", x0)
+    if status == "failed" or not _sound(problem, least.answer):
+        retry = _eq14_start(problem)
+        if retry is not None:
+            status, least, _ = _chain(problem, arms, gravity, "min-pressure", retry)
     if status == "failed":
         raise SolverError(f"min-pressure: the core's driver stopped ({least.answer.status}) "
                           f"after {least.answer.iterations} Newton iterations; no least supply "
                           f"pressure")
+    if status == "not-settled":
+        raise SolverError(_unsettled(least))
+    _check_sound(problem, least.answer, "min-pressure")
     return _least(least, arms)
 
 
+def _unsettled(settled: Settled[ChainAnswer]) -> str:
+    """Why a least supply pressure whose arm poses did not settle is no boundary."""
+    return (f"min-pressure: the arms' poses did not settle in {settled.rounds} round"
+            f"{'s' if settled.rounds != 1 else ''} (the "
+            f"pressures at the answer's own pose still differ by {settled.error_Pa:.3g} Pa from "
+            "those it was solved with; the arms are far outside their travel at this load, "
+            "where the least pressure depends on where the poses start): no least supply "
+            "pressure")
+
+
+def _eq14_start(problem: ForceProblem) -> np.ndarray | None:
+    """Eq. 14's optimum as the chain's start after the fixture's own start failed (measured:
+    5000 clamps on one 50 m ring, where the barrier path from the closure start drifts off
+    G x = w and from Eq. 14's forces converges in 1.1 s); None if Eq. 14 has none."""
+    from ..solvers import solve
+
+    try:
+        eq14 = solve(problem)
+    except (SolverError, InfeasibleLoad):
+        return None
+    return np.array(eq14.x, dtype=float) if is_interior(eq14.x, problem.mu) else None
+
+
+def _sound(problem: ForceProblem, answer: ChainAnswer) -> bool:
+    """The chain's answer is an answer: phi finite, every force inside its cone, the load
+    balanced to 1e-6 of it, a least peak that is a positive number."""
+    x = np.asarray(answer.x)
+    residual = float(np.max(problem.equilibrium_residual_N(x)))
+    t_star = answer.t_star
+    return bool(np.isfinite(answer.phi) and bool(is_interior(x, problem.mu))
+                and residual <= 1e-6 * problem.load_norm_N()
+                and (t_star is None or (np.isfinite(t_star) and t_star > 0)))
+
+
+def _check_sound(problem: ForceProblem, answer: ChainAnswer, kind: str) -> None:
+    """Refuse an answer of the chain that is no answer (:func:`_sound`)."""
+    if _sound(problem, answer):
+        return
+    x = np.asarray(answer.x)
+    residual = float(np.max(problem.equilibrium_residual_N(x)))
+    raise SolverError(
+        f"{kind}: the core's chain ended outside the problem (phi = {answer.phi:.3g}, "
+        f"equilibrium residual {residual:.3g} N of a {problem.load_norm_N():.3g} N load) after "
+        f"{answer.iterations} Newton iterations ({answer.status}); no answer at this load")
+
+
 def _capacity_report(problem: ForceProblem, arms: FixtureArms, gravity: Any, kind: str,
-                     settled: Settled[ChainAnswer], least: float) -> CapacityReport:
+                     settled: Settled[ChainAnswer], least: float,
+                     least_settled: bool = True) -> CapacityReport:
     forces = problem.to_object_frame(settled.answer.x)
     own = cylinder_map(arms.arrays, settled.q, gravity)
     t = settled.answer.t if kind == "min-pressure" else None
     return CapacityReport(problem.names, kind, own.pressure_Pa(forces),
-                          arms.arrays.supply_Pa.copy(), least, settled.cmap, t)
+                          arms.arrays.supply_Pa.copy(), least, settled.cmap, t,
+                          rating_pressure_Pa(arms.arrays), least_settled)
 
 
 def _shortfall(problem: ForceProblem, arms: FixtureArms, gravity: Any, least: LeastPressure,
@@ -322,7 +383,8 @@ def _shortfall(problem: ForceProblem, arms: FixtureArms, gravity: Any, least: Le
     report = CapacityShortfall(problem.names, arms.arrays.supply_Pa.copy(),
                                least.min_supply_pressure_Pa, statics.pressure_Pa, remedies)
     return CapacityExceeded(
-        shortfall_message(least.min_supply_pressure_Pa, supply, rating_limited),
+        shortfall_message(least.min_supply_pressure_Pa, supply, rating_limited,
+                          rating_pressure_Pa(arms.arrays), least.settled.converged),
         wrench_N=problem.wrench_N, mu=problem.mu, supply_pressure_Pa=supply,
         min_supply_pressure_Pa=least.min_supply_pressure_Pa, remedies=remedies, report=report)
 
@@ -361,18 +423,28 @@ def solve_objective(problem: ForceProblem, kind: str, arms: FixtureArms, gravity
     gravity = _gravity(arms, gravity_mps2)
     x0, init_name = _start(problem, init)
     status, least_settled, limited = _chain(problem, arms, gravity, kind, x0)
+    if status == "failed" or not _sound(problem, least_settled.answer):
+        retry = _eq14_start(problem)  # a start the chain's barrier path reaches from
+        if retry is not None:
+            x0, init_name = retry, f"{init_name}, then Eq. 14"
+            status, least_settled, limited = _chain(problem, arms, gravity, kind, x0)
+    _check_sound(problem, least_settled.answer, "min-pressure")
     least = _least(least_settled, arms)
     iterations, rounds = least_settled.answer.iterations, least_settled.rounds
     if kind == "min-pressure":
         settled = least_settled
         message = (f"min-pressure: least peak pressure {least.min_supply_pressure_Pa / BAR:.4f} "
                    f"bar; Eq. 14 among the forces within {100 * PEAK_RTOL:g} % of it")
+        if status == "not-settled":  # a peak at unsettled poses is no least: say so
+            message = _unsettled(least_settled).replace(": no least supply pressure",
+                                                        ": not converged")
     else:
         assert limited is not None  # paper-limited always has its own answer
         if status == "over-capacity":
             raise _shortfall(problem, arms, gravity, least,
                              rating_limited=limited.answer.rating_limited)
         settled = limited
+        _check_sound(problem, settled.answer, kind)
         iterations += settled.answer.iterations
         rounds += settled.rounds
         message = (f"paper-limited: Eq. 14 within the arms' capacity at the "
@@ -394,7 +466,7 @@ def solve_objective(problem: ForceProblem, kind: str, arms: FixtureArms, gravity
         history=history, kkt_residual=float(answer.kkt), multipliers=np.asarray(answer.nu),
         start_x=x0, wall_time_s=time.perf_counter() - t0, objective_kind=kind,
         capacity=_capacity_report(problem, arms, gravity, kind, settled,
-                                  least.min_supply_pressure_Pa),
+                                  least.min_supply_pressure_Pa, least_settled.converged),
     )
 
 
@@ -418,4 +490,6 @@ def capacity_report(outcome: Outcome) -> CapacityReport:
     return CapacityReport(outcome.problem.names, result.objective_kind, statics.pressure_Pa,
                           statics.supply_pressure_Pa, least,
                           None if solved is None else solved.cmap,
-                          None if solved is None else solved.t)
+                          None if solved is None else solved.t,
+                          rating_pressure_Pa(arms.arrays),
+                          True if solved is None else solved.settled)
