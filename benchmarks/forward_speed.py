@@ -15,7 +15,6 @@ solve under 5 ms. ``--quick`` (CI): 5 repeats, seconds.
 from __future__ import annotations
 
 import argparse
-import time
 from pathlib import Path
 
 import numpy as np
@@ -31,14 +30,6 @@ SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 AIM_MS = 5.0
 
 
-def _times(fn, repeats: int) -> np.ndarray:
-    fn()  # warm-up (imports, first-call allocations)
-    out = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - start)
-    return 1e3 * np.array(out)
 
 
 def main() -> None:
@@ -62,18 +53,18 @@ def main() -> None:
         touched, _, out = solve_forward(fx, options)
         _, _, out_light = solve_forward(light, options)
         slipping = int(out.slipping.sum())
-        forward = _times(lambda fx=fx, o=options: solve_forward(fx, o), repeats)
-        stick = _times(lambda fx=light, o=options: solve_forward(fx, o), repeats)
+        forward = timings.times_ms(lambda fx=fx, o=options: solve_forward(fx, o), repeats)
+        stick = timings.times_ms(lambda fx=light, o=options: solve_forward(fx, o), repeats)
         g = touched.gravity_mps2[0]
-        interval = _times(lambda fx=touched, f=out.state.f, a=arms, g=g:
+        interval = timings.times_ms(lambda fx=touched, f=out.state.f, a=arms, g=g:
                           limits.admissible_interval(fx, a, g, fx.torque_Nm, f),
                           max(repeats // 5, 2))
         pressures, chambers = statics.pressure_Pa, statics.chamber
         check = hold(scenario, pressures, chambers=chambers, arms=arms)
-        whole = _times(lambda s=scenario, p=pressures, c=chambers, a=arms:
+        whole = timings.times_ms(lambda s=scenario, p=pressures, c=chambers, a=arms:
                        hold(s, p, chambers=c, arms=a), max(repeats // 5, 2))
         problem = scenario.problem()
-        optimizer = _times(lambda p=problem: twin.solve(p), repeats)
+        optimizer = timings.times_ms(lambda p=problem: twin.solve(p), repeats)
         rows.append((name, out.converged, slipping, forward, out_light, stick, optimizer,
                      interval, check, whole))
     print(f"forward solve, 8 clamps, {repeats} repeats (min / median ms); aim < {AIM_MS} ms")

@@ -31,14 +31,6 @@ SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 PATCH_AIM_MS = 5.0
 
 
-def _times(fn, repeats: int) -> np.ndarray:
-    fn()  # warm-up
-    out = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - start)
-    return 1e3 * np.array(out)
 
 
 def main() -> None:
@@ -51,12 +43,12 @@ def main() -> None:
 
     paper = load_scenario(SCENARIOS / "paper-15t.toml")
     patch = paper.updated({"fixture.contact_model": "patch"})
-    point = _times(lambda: solve_case(paper), repeats)
+    point = timings.times_ms(lambda: solve_case(paper), repeats)
     _TABLES.clear()
     start = time.perf_counter()
     _, _, report = solve_case(patch)
     cold = 1e3 * (time.perf_counter() - start)
-    warm = _times(lambda: solve_case(patch), repeats)
+    warm = timings.times_ms(lambda: solve_case(patch), repeats)
     rounds = report.patch_rounds
     base = float(np.median(point))
     print(f"paper-15t, {repeats} repeats (medians)")
@@ -71,8 +63,8 @@ def main() -> None:
     _, _, free_report = solve_case(thin)  # the influence matrices computed and cached
     bound = thin.updated(
         {"part.max_radial_deflection_m": 0.8 * free_report.max_radial_deflection_m})
-    unbounded = _times(lambda: solve_case(thin), repeats)
-    bounded = _times(lambda: solve_case(bound), repeats)
+    unbounded = timings.times_ms(lambda: solve_case(thin), repeats)
+    bounded = timings.times_ms(lambda: solve_case(bound), repeats)
     print("experiment-2t, 4 mm aluminium wall (the influence matrices cached)")
     print(f"  paper, no bound binds: {np.median(unbounded):.3f} ms")
     print(f"  paper, the deflection bound binds (Newton, then Clarabel): "
@@ -83,7 +75,7 @@ def main() -> None:
 
     experiment = load_scenario(SCENARIOS / "experiment-2t.toml")
     arms = FixtureArms.from_scenario(experiment)
-    window = _times(lambda: pressure_window(experiment, arms), max(1, repeats // 3))
+    window = timings.times_ms(lambda: pressure_window(experiment, arms), max(1, repeats // 3))
     print(f"  twin window, experiment-2t (8 clamps, 1 case): {np.median(window):.1f} ms "
           f"({np.median(window) / base:.0f} x the point solve)")
     timings.save(args, "patch_speed", {

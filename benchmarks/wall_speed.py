@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 import twin
+from twin import timings
 from twin.contact.patch import felt_patch
 from twin.contact.table import PatchTable
 from twin.wall import Layout, Wall, clear_cache, wall_influence
@@ -39,14 +40,6 @@ ANGLES_DEG = [36.869897645844021, 216.86989764584402, 72.474431626277138, 252.47
               107.52556837372286, 287.52556837372286, 143.13010235415598, 323.13010235415598]
 
 
-def _times(fn, repeats: int) -> np.ndarray:
-    fn()  # warm-up
-    out = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - start)
-    return 1e3 * np.array(out)
 
 
 def _ms(t: np.ndarray) -> str:
@@ -69,13 +62,14 @@ def main() -> None:
     adapt = np.linspace(-0.05, 0.05, 8)
     tilt = np.linspace(-0.01, 0.01, 8)
 
-    solve = _times(lambda: twin.solve(problem), repeats)
-    patch = _times(lambda: felt_patch(normal, 0.7), repeats)
-    tilted = _times(lambda: felt_patch(normal, 0.7, adapt_rad=adapt, tilt_rad=tilt), repeats)
+    solve = timings.times_ms(lambda: twin.solve(problem), repeats)
+    patch = timings.times_ms(lambda: felt_patch(normal, 0.7), repeats)
+    tilted = timings.times_ms(lambda: felt_patch(normal, 0.7, adapt_rad=adapt, tilt_rad=tilt),
+                              repeats)
     # one table per pad type (pad, felt, radius, angles): the 8 equal pads share one row
-    build = _times(lambda: PatchTable.build(0.7), repeats)
+    build = timings.times_ms(lambda: PatchTable.build(0.7), repeats)
     table = PatchTable.build(np.full(8, 0.7))
-    lookup = _times(lambda: table.torsion_length(normal), 10 * repeats)
+    lookup = timings.times_ms(lambda: table.torsion_length(normal), 10 * repeats)
     error = table.max_error(0.7)
     estimate = 3 * (np.median(solve) + np.median(lookup))
     print(f"patch, 8 pads, {repeats} repeats (min / median)")
@@ -98,7 +92,7 @@ def main() -> None:
     start = time.perf_counter()
     inf = wall_influence(layout, wall, modes=modes)
     first = time.perf_counter() - start
-    memory = _times(lambda: wall_influence(layout, wall, modes=modes), 10 * repeats)
+    memory = timings.times_ms(lambda: wall_influence(layout, wall, modes=modes), 10 * repeats)
     with tempfile.TemporaryDirectory() as tmp:
         cached_wall_influence(layout, wall, directory=tmp, modes=modes)
 
@@ -106,7 +100,7 @@ def main() -> None:
             clear_cache()
             cached_wall_influence(layout, wall, directory=tmp, modes=modes)
 
-        disk = _times(from_disk, repeats)
+        disk = timings.times_ms(from_disk, repeats)
     print(f"wall influence, 8 clamps, series {modes[0]} x {modes[1]} modes")
     peak = np.max(np.abs(inf.radial_displacement(np.c_[normal, 0 * normal, 0 * normal])))
     print(f"  computed once: {first:.2f} s ({'meets' if first <= WALL_AIM_S else 'misses'} the "

@@ -37,6 +37,22 @@ def machine() -> str:
     return f"{model}, {os.cpu_count()} cores, {platform.system()} {platform.machine()}"
 
 
+def times_ms(fn, repeats: int):
+    """The wall times of ``fn()`` over ``repeats`` calls after one warm-up call (imports,
+    first-call allocations), as an array (repeats,) [ms]: the benchmarks' one stopwatch."""
+    import time
+
+    import numpy as np
+
+    fn()
+    out = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        out.append(time.perf_counter() - start)
+    return 1e3 * np.array(out)
+
+
 def add_save_argument(parser) -> None:
     """``--save``: append the run's figures to benchmarks/figures.json (not with --quick)."""
     parser.add_argument("--save", action="store_true",
