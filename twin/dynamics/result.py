@@ -212,7 +212,9 @@ class RollResult:
             (f"{self.scenario.name}: {self.motion.profile} roll by {self.motion.turn_deg:g} deg, "
              f"peak rate {self.peak_rate_deg_per_s:.4g} deg/s and acceleration "
              f"{self.peak_accel_deg_per_s2:.4g} deg/s^2 reached (the {self.limited_by} limits "
-             f"the roll); optimizer re-solved at {self.pneumatics.optimizer_rate_Hz:g} Hz"),
+             f"the roll); " + ("the hold setpoints as the feedforward, nothing re-solved"
+                               if self.pneumatics.objective == "hold" else
+                               f"optimizer re-solved at {self.pneumatics.optimizer_rate_Hz:g} Hz")),
             self.verdict_text(),
             *self.lowered,
         ]
