@@ -272,7 +272,7 @@ def main() -> None:
         print(json.dumps(emit(args.quick)))
         return
     sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from baseline import alternate, commit_of, install
+    from _baseline import alternate, commit_of, install
 
     try:
         same = commit_of(args.against) == commit_of("HEAD")

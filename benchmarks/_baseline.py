@@ -7,7 +7,7 @@ in a child process whose ``PYTHONPATH`` starts there, alternating with a child o
 checkout, so that both see the same machine state. Only twin itself comes from the baseline;
 numpy, scipy and the rest are this environment's.
 
-    from baseline import install, measure
+    from _baseline import install, measure
     site = install("main")                # path of the installed baseline (cached)
     figures = measure(site, script, args)  # the JSON the script's --emit mode prints
 """
