@@ -122,3 +122,22 @@ def test_outputs_go_under_out_unless_told_otherwise(verb, option, default):
     `--out recordings` rewrites the committed ones)."""
     args = build_parser(verb).parse_args([verb])
     assert getattr(args, option) == default
+
+
+@pytest.mark.parametrize("argv, option, text", [
+    (["roll", "scenarios/roll-2t.toml", "--rate", "1_0"], "--rate", "1_0"),
+    (["roll", "scenarios/roll-2t.toml", "--turn", "\uff12"], "--turn", "\uff12"),
+    (["roll", "scenarios/roll-2t.toml", "--accel", "inf"], "--accel", "inf"),
+    (["cosim", "fmu/experiment-2t.fmu", "--stop-time", "inf", "-o", "o.csv"], "--stop-time", "inf"),
+    (["cosim", "fmu/experiment-2t.fmu", "--wrench", "0", "0", "nan", "0", "0", "0", "-o", "o.csv"],
+     "--wrench", "nan"),
+    (["fmu", "ssp", "scenarios/experiment-2t.toml", "--step", "1_0", "-o", "o.ssp"], "--step",
+     "1_0"),
+])
+def test_number_options_are_as_strict_as_pressures_bar(argv, option, text, capsys):
+    """Every number option parses like --pressures-bar (twin.validation.parse_number): argparse
+    exits 2 naming the option and the text, before anything runs or is written."""
+    with pytest.raises(SystemExit) as done:
+        main(argv)
+    assert done.value.code == 2
+    assert f"argument {option}: {text!r} is not a number" in capsys.readouterr().err

@@ -105,6 +105,20 @@ def _version() -> str:
         return "unknown (not installed)"
 
 
+def number_option(text: str) -> float:
+    """A number option's argparse ``type=``: as strict as ``--pressures-bar``
+    (:func:`twin.validation.parse_number`: ``1_0``, ``２``, ``inf`` refused); argparse then exits
+    2 with ``argument --rate: '1_0' is not a number ...``. The validation module (pydantic) is
+    imported only when such an option is given."""
+    from ..errors import ScenarioError
+    from ..validation import parse_number
+
+    try:
+        return parse_number(text, "")
+    except ScenarioError as exc:
+        raise argparse.ArgumentTypeError(exc.reason) from None
+
+
 def _add_quiet(parser: argparse.ArgumentParser) -> None:
     """``--quiet`` on a verb, unless the verb has its own."""
     if not any("--quiet" in a.option_strings for a in parser._actions):

@@ -9,7 +9,7 @@ from collections import Counter
 
 import numpy as np
 
-from . import EXIT_BAD_INPUT, EXIT_INFEASIBLE, EXIT_NOT_CONVERGED, EXIT_OK
+from . import EXIT_BAD_INPUT, EXIT_INFEASIBLE, EXIT_NOT_CONVERGED, EXIT_OK, number_option
 
 
 def add_parser(subparsers) -> None:
@@ -20,11 +20,11 @@ def add_parser(subparsers) -> None:
                         "wiring, parameter sets and default experiment are used")
     p.add_argument("--plant", default=None, metavar="PLANT.fmu",
                    help="plant FMU (default fmu/plant.fmu; an SSP brings its own)")
-    p.add_argument("--stop-time", type=float, default=None, metavar="S",
+    p.add_argument("--stop-time", type=number_option, default=None, metavar="S",
                    help="end time [s] (default: the plant's or the SSP's default experiment)")
-    p.add_argument("--step", type=float, default=None, metavar="S",
+    p.add_argument("--step", type=number_option, default=None, metavar="S",
                    help="communication step [s] (default 0.01, or the SSP's)")
-    p.add_argument("--wrench", type=float, nargs=6, default=[0.0] * 6,
+    p.add_argument("--wrench", type=number_option, nargs=6, default=[0.0] * 6,
                    metavar=("FX", "FY", "FZ", "MX", "MY", "MZ"),
                    help="constant extra wrench w on the optimizer's wrench inputs [N, N*m] "
                         "(default 0: the plant supplies weight and inertia)")

@@ -8,7 +8,7 @@ import sys
 import zipfile
 from pathlib import Path
 
-from . import EXIT_BAD_INPUT, EXIT_OK
+from . import EXIT_BAD_INPUT, EXIT_OK, number_option
 
 OUT = Path("out") / "fmu"
 """Where the builds go unless told ``-o`` (the shipped ``fmu/*.fmu`` are rebuilt by
@@ -48,9 +48,9 @@ def add_parser(subparsers) -> None:
     s.add_argument("--fmi", type=int, choices=(2, 3), default=2,
                    help="FMI version of the two FMUs inside: 2 or 3 (default 2)")
     s.add_argument("--platforms", default="native", metavar="LIST", help=PLATFORMS_HELP)
-    s.add_argument("--stop-time", type=float, default=10.0, metavar="S",
+    s.add_argument("--stop-time", type=number_option, default=10.0, metavar="S",
                    help="the system's default experiment: end time [s] (default 10)")
-    s.add_argument("--step", type=float, default=0.01, metavar="S",
+    s.add_argument("--step", type=number_option, default=0.01, metavar="S",
                    help="communication step [s] of the default experiment (default 0.01)")
     s.add_argument("--quiet", action="store_true",
                    help="no progress lines (default: one per build stage on stderr)")

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import argparse
 
-from . import EXIT_INFEASIBLE, EXIT_OK
+from . import EXIT_INFEASIBLE, EXIT_OK, number_option
 
 
 def add_parser(subparsers) -> None:
@@ -23,18 +23,18 @@ def add_parser(subparsers) -> None:
         "Options not given take the scenario's [motion] values (their defaults: s-curve, 360 "
         "deg, 6 deg/s, 6 deg/s^2).")
     p.add_argument("scenario", help="scenario TOML file (part mass and gravity needed)")
-    p.add_argument("--rate", type=float, metavar="DEG_PER_S",
+    p.add_argument("--rate", type=number_option, metavar="DEG_PER_S",
                    help="peak roll rate [deg/s], 0.01 to 720 (default: the scenario's "
                    "[motion] rate_deg_per_s, else 6); lowered, and said so, when the turn is "
                    "too short to reach it")
-    p.add_argument("--accel", type=float, metavar="DEG_PER_S2",
+    p.add_argument("--accel", type=number_option, metavar="DEG_PER_S2",
                    help="peak angular acceleration [deg/s^2], 0.01 to 1e5 (default: the "
                    "scenario's [motion] accel_deg_per_s2, else 6)")
     p.add_argument("--profile", choices=("trapezoid", "s-curve"), default=None,
                    help="motion profile: trapezoid (acceleration steps) or s-curve "
                    "(jerk-limited, [motion] jerk_deg_per_s3) (default: the scenario's [motion] "
                    "profile, else s-curve)")
-    p.add_argument("--turn", type=float, metavar="DEG",
+    p.add_argument("--turn", type=number_option, metavar="DEG",
                    help="roll angle [deg], up to 3600 (default: the scenario's [motion] "
                    "turn_deg, else 360)")
     p.add_argument("--objective", default=None,
