@@ -36,12 +36,8 @@ SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "paper-15t.toml"
 
 
 def _best(fn, repeats: int = 3) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
+    """The fastest of ``repeats`` calls of fn() [s] (no warm-up call)."""
+    return float(timings.times_ms(fn, repeats, warm_up=False).min()) / 1e3
 
 
 def main() -> None:

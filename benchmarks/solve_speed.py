@@ -53,13 +53,7 @@ GOALS = {
 
 def median_time(fn, repeat: int) -> float:
     """Median wall time of fn() over ``repeat`` calls, after one call that warms caches [s]."""
-    fn()
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+    return float(np.median(timings.times_ms(fn, repeat))) / 1e3
 
 
 def median_fresh(make, solve, repeat: int) -> float:

@@ -16,20 +16,16 @@ Measured in one run, so the ratios compare like with like on this (noisy, shared
 from __future__ import annotations
 
 import argparse
-import time
 import tomllib
 
+from twin import timings
 from twin.errors import ScenarioError
 from twin.io import check_toml_text
 
 
 def _best(fn, repeats: int = 5) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
+    """The fastest of ``repeats`` calls of fn() [s] (no warm-up call)."""
+    return float(timings.times_ms(fn, repeats, warm_up=False).min()) / 1e3
 
 
 def _scenario(clamps: int) -> str:

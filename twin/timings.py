@@ -37,14 +37,16 @@ def machine() -> str:
     return f"{model}, {os.cpu_count()} cores, {platform.system()} {platform.machine()}"
 
 
-def times_ms(fn, repeats: int):
-    """The wall times of ``fn()`` over ``repeats`` calls after one warm-up call (imports,
-    first-call allocations), as an array (repeats,) [ms]: the benchmarks' one stopwatch."""
+def times_ms(fn, repeats: int, warm_up: bool = True):
+    """The wall times of ``fn()`` over ``repeats`` calls, after one warm-up call (imports,
+    first-call allocations) unless ``warm_up`` is False, as an array (repeats,) [ms]: the
+    benchmarks' one stopwatch."""
     import time
 
     import numpy as np
 
-    fn()
+    if warm_up:
+        fn()
     out = []
     for _ in range(repeats):
         start = time.perf_counter()

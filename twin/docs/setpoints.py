@@ -255,15 +255,10 @@ def speeds(repeats: int = 10, samples: int = 2000) -> dict:
     from ..setpoints.montecarlo import _arms as mc_arms
     from ..setpoints.options import hold_spec
     from ..setpoints.solve import solve_setpoints
+    from ..timings import times_ms
 
-    def times(fn, count):
-        fn()
-        out = []
-        for _ in range(count):
-            t0 = time.perf_counter()
-            fn()
-            out.append(time.perf_counter() - t0)
-        return float(np.median(out))
+    def times(fn, count):  # the median [s]
+        return float(np.median(times_ms(fn, count))) / 1e3
 
     def forward(scenario, arms, pressures, wrench=None, gravity=None):
         options = forward_options(scenario)
