@@ -55,6 +55,12 @@ def test_sticking_solve_is_the_forward_twin(experiment):
         assert out.converged.all()
         assert np.abs(out.f - r.forces_N).max() < 1e-9 * load
         np.testing.assert_allclose(out.d[0], np.r_[r.translation_m, r.rotation_rad], atol=1e-12)
+    # two cases, only the first below the compiled floor: each still the forward twin's
+    two = stack(fx, np.repeat(experiment.wrench_N[None], 2, 0), np.repeat(g[None], 2, 0),
+                np.repeat(g[None], 2, 0), np.repeat(p[None], 2, 0), np.repeat(p[None], 2, 0))
+    out = solve_stacked(two, np.array([1e-7, 1e-5]))
+    assert out.converged.all() and out.d.shape == (2, 6) and out.f.shape == (16, 3)
+    assert np.abs(out.f - np.tile(r.forces_N, (2, 1))).max() < 1e-9 * load
 
 
 def test_linear_model_against_finite_differences(experiment):

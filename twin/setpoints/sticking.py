@@ -165,12 +165,32 @@ def solve_stacked(st: Stacked, tol_N, start=None, native: bool | None = None) ->
     """
     from . import native as core
 
-    if native or (native is None and core.available()):
-        out = core.solve(st, tol_N)
-        if native or out.converged.all():
-            return out
-        # the compiled solve stalls near 1e-10 of the forces: a tolerance below that is the
-        # numpy solve's (which reaches it), rather than a false "not converged"
+    if not (native or (native is None and core.available())):
+        return _solve_numpy(st, tol_N, start)
+    out = core.solve(st, tol_N)
+    if native or out.converged.all():
+        return out
+    # the compiled solve stalls near 1e-10 of the forces: the cases it left unconverged are
+    # the numpy solve's (which reaches a tighter tolerance), rather than a false "not
+    # converged"; the rest keep the compiled answer
+    bad = np.flatnonzero(~out.converged)
+    rows = (bad[:, None] * st.count + np.arange(st.count)).ravel()
+    sub = Stacked(take(st.fixture, rows), st.touch_fixture, st.touch_of_case[bad],
+                  st.wrench_N[bad], st.count)
+    first = None if start is None else (start[0][rows], start[1][rows], start[2][bad])
+    redo = _solve_numpy(sub, tol_N[bad] if np.ndim(tol_N) else tol_N, first)
+    merged = {}
+    for name, arm_wise in (("q", True), ("f", True), ("d", False), ("touch_q", True),
+                           ("touch_f", True), ("touch_m", True), ("converged", False),
+                           ("residual_N", False), ("iterations", False)):
+        value = np.array(getattr(out, name))
+        value[rows if arm_wise else bad] = getattr(redo, name)
+        merged[name] = value
+    return StickStates(**merged, gains=None)  # gains come from the model when not all are C's
+
+
+def _solve_numpy(st: Stacked, tol_N, start=None) -> StickStates:
+    """:func:`solve_stacked` in numpy: the touch, then :func:`stick_equilibria`."""
     tq, tf, pad, ok = touch_states(st.touch_fixture, float(np.min(tol_N)))
     arms = st.touch_arms()
     stacked = replace(st, fixture=st.fixture.with_touch(pad[arms]))
